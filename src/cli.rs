@@ -1,0 +1,71 @@
+//! Command-line interface (clap). Parsing only: every subcommand calls one library function.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+use tearpath::Result;
+
+/// tearpath: predicts where a tear or crack goes when nobody tells it the path.
+#[derive(Debug, Parser)]
+#[command(name = "tearpath", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Validate a case file and print what it describes.
+    Check {
+        /// Case file (JSON).
+        case: PathBuf,
+    },
+    /// Mesh the initial scene: DIR/iter_000/{mesh.geo, mesh.msh, mesh.json, mesh.vtu}.
+    Mesh {
+        /// Case file (JSON).
+        case: PathBuf,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Run the propagation loop: the crack finds its own path.
+    Run {
+        /// Case file (JSON).
+        case: PathBuf,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Compare two crack paths (path.json or reference_path.json).
+    Compare {
+        a: PathBuf,
+        b: PathBuf,
+        /// Tolerance on the Hausdorff distance [m]; exit code 7 above it.
+        #[arg(long)]
+        tol: f64,
+    },
+    /// Benchmarks (speed is measured by commands, never by tests).
+    Bench {
+        #[command(subcommand)]
+        what: BenchCommand,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+pub enum BenchCommand {
+    /// Explicit solver throughput on a gmsh mesh; last line `element_steps_per_s=<n>`.
+    Solver(tearpath::bench::SolverBenchArgs),
+}
+
+/// Run one parsed command.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Check { case } => tearpath::pipeline::check_command(&case),
+        Command::Mesh { case, out } => tearpath::pipeline::mesh_command(&case, &out),
+        Command::Run { case, out } => tearpath::propagate::run_command(&case, &out),
+        Command::Compare { a, b, tol } => tearpath::compare::compare_command(&a, &b, tol),
+        Command::Bench {
+            what: BenchCommand::Solver(args),
+        } => tearpath::bench::solver_command(&args),
+    }
+}

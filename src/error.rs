@@ -1,0 +1,150 @@
+//! The one error type of tearpath.
+//!
+//! Every message states the fact that failed: which file, which field or line, what was
+//! expected, and where it helps, what to change. `main` maps each variant to an exit code
+//! ([`Error::exit_code`]).
+
+use std::path::PathBuf;
+
+/// Result alias used throughout the crate.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Everything that can go wrong in tearpath.
+///
+/// Variants are grouped by the stage that raises them. New variants go at the end of their
+/// group; keep messages in the form "what failed: the fact, what was expected".
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    // ---- input ------------------------------------------------------------------------
+    /// A file could not be read or written.
+    #[error("{path}: {action}: {source}")]
+    Io {
+        path: PathBuf,
+        /// e.g. "cannot read", "cannot create directory".
+        action: &'static str,
+        #[source]
+        source: std::io::Error,
+    },
+
+    /// A case file is not valid JSON or does not match the schema (serde's message names the
+    /// field, line and column).
+    #[error("{path}: {message}")]
+    CaseSyntax { path: PathBuf, message: String },
+
+    /// A case file parses but a value is out of range or inconsistent.
+    #[error("{path}: field `{field}`: {message}")]
+    CaseValue {
+        path: PathBuf,
+        /// Dotted path of the offending field, e.g. `material.poisson_ratio`.
+        field: String,
+        message: String,
+    },
+
+    /// The crack or body geometry is invalid (self-intersection, tip too close to a line, ...).
+    #[error("geometry: {0}")]
+    Geometry(String),
+
+    // ---- gmsh -------------------------------------------------------------------------
+    /// gmsh is not on PATH.
+    #[error(
+        "gmsh was not found on PATH ({0}); install it with `sudo apt-get install -y gmsh` \
+         (Debian's gmsh 4.8.4 is the tested version)"
+    )]
+    GmshMissing(String),
+
+    /// gmsh answered `--version` with something we do not know.
+    #[error("gmsh version `{found}` is not supported: tearpath is tested with gmsh 4.8.x (Debian bookworm); {hint}")]
+    GmshVersion { found: String, hint: String },
+
+    /// gmsh ran but failed: non-zero exit, an `Error` line, a timeout, or no usable mesh.
+    #[error("gmsh failed on {geo}: {message}")]
+    GmshFailed { geo: PathBuf, message: String },
+
+    // ---- mesh -------------------------------------------------------------------------
+    /// A `.msh` file is malformed.
+    #[error("{path}:{line}: {message}")]
+    Msh {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
+
+    /// The mesh read back is not usable (free edges off the boundary, inverted triangles,
+    /// unpaired crack faces, ...).
+    #[error("mesh check failed: {0}")]
+    MeshCheck(String),
+
+    // ---- solver -----------------------------------------------------------------------
+    /// The explicit solver detected an unphysical state and stopped.
+    #[error(
+        "solver stopped at step {step} (t = {time:.6e} s){}: {message}; {hint}",
+        element.map(|e| format!(", element {e}")).unwrap_or_default()
+    )]
+    Solver {
+        step: u64,
+        /// Simulated time \[s\].
+        time: f64,
+        /// Offending element (triangle index, or cohesive index where stated), if any.
+        element: Option<usize>,
+        message: String,
+        /// What to change, e.g. "lower solver.safety_factor".
+        hint: String,
+    },
+
+    /// A static (quasi-static mode) solve failed.
+    #[error("static solve failed: {0}")]
+    StaticSolve(String),
+
+    // ---- propagation ------------------------------------------------------------------
+    /// The propagation loop could not continue.
+    #[error("propagation stopped at increment {increment}: {message}")]
+    Propagation { increment: usize, message: String },
+
+    /// Mapping the state between meshes failed.
+    #[error("mapping: {0}")]
+    Mapping(String),
+
+    // ---- tools ------------------------------------------------------------------------
+    /// A path file for `compare` is malformed.
+    #[error("{path}: {message}")]
+    PathFile { path: PathBuf, message: String },
+
+    /// Two paths differ by more than the tolerance (`tearpath compare`).
+    #[error("paths differ: Hausdorff distance {hausdorff:.6e} m exceeds tolerance {tol:.6e} m")]
+    PathsDiffer { hausdorff: f64, tol: f64 },
+
+    /// Wrong command-line usage not caught by clap.
+    #[error("usage: {0}")]
+    Usage(String),
+}
+
+impl Error {
+    /// Exit code of the `tearpath` binary for this error.
+    ///
+    /// 2: bad input (case, geometry, usage); 3: gmsh; 4: mesh; 5: solver; 6: propagation;
+    /// 7: paths differ (compare); 1: I/O.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Io { .. } => 1,
+            Error::CaseSyntax { .. }
+            | Error::CaseValue { .. }
+            | Error::Geometry(_)
+            | Error::PathFile { .. }
+            | Error::Usage(_) => 2,
+            Error::GmshMissing(_) | Error::GmshVersion { .. } | Error::GmshFailed { .. } => 3,
+            Error::Msh { .. } | Error::MeshCheck(_) => 4,
+            Error::Solver { .. } | Error::StaticSolve(_) => 5,
+            Error::Propagation { .. } | Error::Mapping(_) => 6,
+            Error::PathsDiffer { .. } => 7,
+        }
+    }
+
+    /// Shorthand for an [`Error::Io`].
+    pub fn io(path: impl Into<PathBuf>, action: &'static str, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            action,
+            source,
+        }
+    }
+}

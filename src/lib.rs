@@ -1,0 +1,44 @@
+//! tearpath: predicts where a tear or crack goes when nobody tells it the path.
+//!
+//! The method (Oldfield, Dini, Rodriguez y Baena; see `../shared/notes/method.md` and the
+//! README): each crack increment rewrites a gmsh `.geo` with the crack embedded, regenerates
+//! a mesh refined at the tip, splits the crack faces and pairs them into cohesive elements,
+//! maps the state from the old mesh, and resumes an explicit solver until the trigger is
+//! met; the stress sampled on rings around the tip then gives the next direction.
+//!
+//! Modules, one per concept:
+//! - [`case`]: case files, validated into a typed [`case::Case`];
+//! - [`geometry`]: checks of the body and crack polylines, segment/polygon predicates;
+//! - [`gmsh`]: `.geo` writing and the gmsh subprocess;
+//! - [`mesh`]: the split mesh, MSH I/O, crack surgery, mesh checks;
+//! - [`element`], [`material`]: triangle kinematics and constitutive laws;
+//! - [`cohesive`]: the traction-separation law;
+//! - [`solver`]: explicit time integration, energies, safety checks;
+//! - [`fields`]: stress recovery and field evaluation;
+//! - [`criterion`]: the direction criterion (sigma_norm / SED rings);
+//! - [`mapping`]: state transfer between meshes;
+//! - [`output`]: VTU, PVD, JSON and CSV writers;
+//! - [`pipeline`]: one meshing iteration (geometry to checked mesh on disk);
+//! - [`propagate`]: the propagation loop;
+//! - [`compare`]: path comparison;
+//! - [`bench`]: the benchmark commands.
+
+pub mod bench;
+pub mod case;
+pub mod cohesive;
+pub mod compare;
+pub mod criterion;
+pub mod element;
+pub mod error;
+pub mod fields;
+pub mod geometry;
+pub mod gmsh;
+pub mod mapping;
+pub mod material;
+pub mod mesh;
+pub mod output;
+pub mod pipeline;
+pub mod propagate;
+pub mod solver;
+
+pub use error::{Error, Result};
