@@ -19,7 +19,7 @@
 
 use std::path::{Path, PathBuf};
 
-use tearpath::case::{Case, CrackEnd};
+use tearpath::case::{BoundaryPiece, Case, Crack, CrackEnd, Hole};
 use tearpath::gmsh::{run_gmsh, write_geo_file, GmshLog};
 
 fn case_path(name: &str) -> PathBuf {
@@ -144,4 +144,52 @@ fn twenty_segment_kinked_crack_meshes() {
     // 20 segments of 2.5 mm meshed at <= 0.6 mm: at least 5 edges each
     assert!(lines >= 20 * 5, "{lines} crack edges");
     assert_eq!(points, 2, "mouth and tip");
+}
+
+/// 100 x 100 mm plate with a circular and a square hole and four cracks: from the circle
+/// (mouth on the hole), interior (two tips), from the square hole, and one cutting a corner
+/// off (two mouths, as after growth to the boundary).
+pub fn holes_case() -> Case {
+    let mut case = kinked_case();
+    case.geometry.outer = vec![[0.0, 0.0], [0.1, 0.0], [0.1, 0.1], [0.0, 0.1]];
+    case.geometry.holes = vec![
+        Hole::Circle {
+            center: [0.05, 0.05],
+            radius: 0.01,
+        },
+        Hole::Polygon {
+            points: vec![[0.02, 0.02], [0.035, 0.02], [0.035, 0.03], [0.02, 0.03]],
+        },
+    ];
+    let crack = |pts: &[[f64; 2]], start, end| Crack {
+        points: pts.to_vec(),
+        start,
+        end,
+        cohesive: vec![false; pts.len() - 1],
+    };
+    use CrackEnd::{Mouth, Tip};
+    case.geometry.cracks = vec![
+        crack(&[[0.06, 0.05], [0.07, 0.052], [0.08, 0.05]], Mouth, Tip),
+        crack(&[[0.02, 0.08], [0.04, 0.085]], Tip, Tip),
+        crack(&[[0.035, 0.025], [0.045, 0.015]], Mouth, Tip),
+        crack(&[[0.07, 0.0], [0.085, 0.012], [0.1, 0.02]], Mouth, Mouth),
+    ];
+    case.boundaries
+        .insert("ring".to_string(), BoundaryPiece::Hole(0));
+    case.mesh.size_far = 8e-3;
+    case
+}
+
+#[test]
+fn holes_interior_cracks_and_two_mouths_mesh() {
+    let case = holes_case();
+    let dir = tempfile::tempdir().unwrap();
+    let (log, msh) = mesh(&case, dir.path());
+    assert_clean(&log);
+    let (tri, lines, points) = element_counts(&msh);
+    assert!(tri > 1000, "{tri} triangles");
+    // crack curves at <= 0.6 mm: 20.4 + 20.6 + 14.1 + 34.2 mm; the ring at <= 8 mm: >= 8
+    assert!(lines >= 150 + 8, "{lines} line elements");
+    // 2 + 2 + 2 + 2 crack ends
+    assert_eq!(points, 8);
 }
