@@ -1301,6 +1301,24 @@ mod tests {
     }
 
     #[test]
+    fn mouth_at_a_corner_reuses_the_vertex_and_arrested_tip_is_a_tip() {
+        let mut c = small();
+        c.geometry.cracks[0].points = vec![[0.0, 0.0], [0.1, 0.1]];
+        c.geometry.cracks[0].end = CrackEnd::Arrested;
+        c.geometry.cracks[0].cohesive = vec![false];
+        c.boundaries.clear();
+        let t = write_geo(&c, &c.geometry, "m.msh").unwrap();
+        // Point(1) is outer vertex 0 = the mouth; the loop has only the 4 polygon edges
+        assert_eq!(
+            braces(line_with(&t, "Physical Point(\"mouth_0_start\"")),
+            vec![1]
+        );
+        assert_eq!(braces(line_with(&t, "Curve Loop(1)")).len(), 4);
+        let tip = braces(line_with(&t, "Physical Point(\"tip_0_end\""));
+        assert_eq!(braces(line_with(&t, "Field[1].PointsList")), tip);
+    }
+
+    #[test]
     fn invalid_geometry_and_bad_save_name_are_refused() {
         let mut c = small();
         c.geometry.cracks[0].points[2] = [1.5, 0.5];
