@@ -13,7 +13,11 @@
 //! - every crack segment is one straight `Line`, embedded with `Line{..} In Surface{1}`; a
 //!   mouth is the loop vertex itself;
 //! - sizes come only from fields: a Distance field on the tips and a Threshold
-//!   (size_tip -> size_far between DistMin = min(2 h_tip, tip_radius / 2) and tip_radius),
+//!   (size_tip -> size_far between DistMin = min(4 h_tip, tip_radius / 2) and tip_radius:
+//!   a plateau of h_tip around the tip. Measured edges at the tip (all edges of the tip's
+//!   triangles): beam h_tip 0.7 mm: 0.55-0.77 mm, gelatin 0.05 mm: 0.048-0.049 mm, the
+//!   20-segment kinked crack 0.4 mm: 0.35-0.40 mm; with DistMin = 2 h_tip the spread was
+//!   wider (0.57-0.83, 0.040-0.050, 0.34-0.49)),
 //!   a Distance field on the crack curves and a Threshold
 //!   (size_crack -> size_far between min(h_crack, crack_radius / 2) and crack_radius), their
 //!   `Min` as background field. The crack Distance field samples each curve at
@@ -631,7 +635,7 @@ pub fn write_geo(case: &Case, geometry: &Geometry, msh_name: &str) -> Result<Str
             2,
             1,
             [ms.size_tip, ms.size_far],
-            [(2.0 * ms.size_tip).min(0.5 * ms.tip_radius), ms.tip_radius],
+            [(4.0 * ms.size_tip).min(0.5 * ms.tip_radius), ms.tip_radius],
         );
         fields.push(2);
     }
