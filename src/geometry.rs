@@ -297,26 +297,7 @@ fn boundary_curves(outer: &[Point], holes: &[Hole]) -> Vec<(Curve, String)> {
         ));
     }
     for (h, hole) in holes.iter().enumerate() {
-        match hole {
-            Hole::Circle { center, radius } => v.push((
-                Curve::Circle(*center, *radius),
-                format!(
-                    "hole {h} (circle centre {} radius {})",
-                    fmt_pt(*center),
-                    radius
-                ),
-            )),
-            Hole::Polygon { points } => {
-                let m = points.len();
-                for i in 0..m {
-                    let (a, b) = (points[i], points[(i + 1) % m]);
-                    v.push((
-                        Curve::Seg(a, b),
-                        format!("hole {h} edge {i} {}", fmt_seg(a, b)),
-                    ));
-                }
-            }
-        }
+        v.extend(hole_curves(h, hole));
     }
     v
 }
@@ -566,11 +547,30 @@ fn check_holes(outer: &[Point], holes: &[Hole], tol: &Tolerances, rep: &mut Repo
     }
 }
 
+/// The lines of hole `h` with their names for messages.
 fn hole_curves(h: usize, hole: &Hole) -> Vec<(Curve, String)> {
-    boundary_curves(&[], std::slice::from_ref(hole))
-        .into_iter()
-        .map(|(c, s)| (c, s.replacen("hole 0", &format!("hole {h}"), 1)))
-        .collect()
+    match hole {
+        Hole::Circle { center, radius } => vec![(
+            Curve::Circle(*center, *radius),
+            format!(
+                "hole {h} (circle centre {} radius {})",
+                fmt_pt(*center),
+                radius
+            ),
+        )],
+        Hole::Polygon { points } => {
+            let m = points.len();
+            (0..m)
+                .map(|i| {
+                    let (a, b) = (points[i], points[(i + 1) % m]);
+                    (
+                        Curve::Seg(a, b),
+                        format!("hole {h} edge {i} {}", fmt_seg(a, b)),
+                    )
+                })
+                .collect()
+        }
+    }
 }
 
 /// A point of the hole's boundary (to test containment in another hole).
@@ -654,7 +654,7 @@ fn check_boundaries(
                 let (a, b) = (outer[*edge], outer[(edge + 1) % n]);
                 for (label, p) in [("from", from), ("to", to)] {
                     let d = point_segment_distance(*p, a, b);
-                    if !(d <= tol.on_boundary) {
+                    if d.is_nan() || d > tol.on_boundary {
                         rep.push(format!(
                             "boundary piece `{name}`: `{label}` point {} is not on outer edge {edge} {} \
                              (distance {d:e} m, tolerance {:e} m)",
@@ -675,7 +675,7 @@ fn check_boundaries(
             }
             BoundaryPiece::Point(p) => {
                 let (e, _, d) = locate_on_outer(outer, *p);
-                if !(d <= tol.on_boundary) {
+                if d.is_nan() || d > tol.on_boundary {
                     rep.push(format!(
                         "boundary piece `{name}`: point {} is not on the outer boundary \
                          (nearest is outer edge {e} {} at {d:e} m, tolerance {:e} m)",
@@ -733,7 +733,7 @@ fn check_cracks(
             match end {
                 Some((which, CrackEnd::Mouth)) => {
                     let (_, d) = locate_mouth(outer, holes, *p);
-                    if !(d <= tol.on_boundary) {
+                    if d.is_nan() || d > tol.on_boundary {
                         rep.push(format!(
                             "crack {c} {which} is a mouth but point {j} {} is {d:e} m from the nearest \
                              boundary (outer or hole); a mouth must lie on it within {:e} m",
