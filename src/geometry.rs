@@ -198,6 +198,97 @@ pub fn locate_mouth(outer: &[Point], holes: &[Hole], p: Point) -> (MouthSpot, f6
     best
 }
 
+/// Where a straight crack increment a -> b first meets the boundary.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoundaryHit {
+    /// Parameter along a -> b, in (0, 1] \[-\].
+    pub t: f64,
+    /// The point a + t (b - a) \[m\].
+    pub point: Point,
+    /// The boundary spot (usable as a mouth: [`validate`] accepts it within
+    /// [`Tolerances::on_boundary`]).
+    pub spot: MouthSpot,
+}
+
+/// The first crossing of the segment a -> b with the outer boundary or a hole, ignoring a
+/// contact at `a` itself (t <= 1e-12), or `None` if the segment stays inside. For the
+/// propagation loop: an increment that reaches the boundary ends there as a mouth.
+///
+/// Segment-segment: a + t (b - a) = c + u (d - c), solved with the 2D cross product
+/// (t = (c - a) x (d - c) / ((b - a) x (d - c)), u likewise); circle:
+/// |a + t (b - a) - centre|^2 = r^2, the smallest root in (0, 1].
+pub fn first_boundary_hit(
+    outer: &[Point],
+    holes: &[Hole],
+    a: Point,
+    b: Point,
+) -> Option<BoundaryHit> {
+    const T_MIN: f64 = 1e-12;
+    let e = [b[0] - a[0], b[1] - a[1]];
+    // (t, spot) of every crossing
+    let mut hits: Vec<(f64, MouthSpot)> = Vec::new();
+    let polygon = |poly: &[Point],
+                   hits: &mut Vec<(f64, MouthSpot)>,
+                   make: &dyn Fn(usize, f64) -> MouthSpot| {
+        let cr = |p: [f64; 2], q: [f64; 2]| p[0] * q[1] - p[1] * q[0];
+        let n = poly.len();
+        for i in 0..n {
+            let (c, d) = (poly[i], poly[(i + 1) % n]);
+            let f = [d[0] - c[0], d[1] - c[1]];
+            let denom = cr(e, f);
+            if denom == 0.0 {
+                continue; // parallel: a touch along the edge is reported by validate
+            }
+            let ca = [c[0] - a[0], c[1] - a[1]];
+            let (t, u) = (cr(ca, f) / denom, cr(ca, e) / denom);
+            if (0.0..=1.0).contains(&u) {
+                hits.push((t, make(i, u)));
+            }
+        }
+    };
+    polygon(outer, &mut hits, &|edge, t| MouthSpot::Outer { edge, t });
+    for (h, hole) in holes.iter().enumerate() {
+        match hole {
+            Hole::Polygon { points } => polygon(points, &mut hits, &|edge, t| MouthSpot::Hole {
+                hole: h,
+                spot: HoleSpot::Edge { edge, t },
+            }),
+            Hole::Circle { center, radius } => {
+                let ac = [a[0] - center[0], a[1] - center[1]];
+                let (qa, qb, qc) = (
+                    e[0] * e[0] + e[1] * e[1],
+                    2.0 * (ac[0] * e[0] + ac[1] * e[1]),
+                    ac[0] * ac[0] + ac[1] * ac[1] - radius * radius,
+                );
+                let disc = qb * qb - 4.0 * qa * qc;
+                if qa > 0.0 && disc >= 0.0 {
+                    let sq = disc.sqrt();
+                    for t in [(-qb - sq) / (2.0 * qa), (-qb + sq) / (2.0 * qa)] {
+                        let p = [a[0] + t * e[0], a[1] + t * e[1]];
+                        let angle = (p[1] - center[1]).atan2(p[0] - center[0]);
+                        hits.push((
+                            t,
+                            MouthSpot::Hole {
+                                hole: h,
+                                spot: HoleSpot::Angle(angle),
+                            },
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    let best = hits
+        .into_iter()
+        .filter(|(t, _)| *t > T_MIN && *t <= 1.0)
+        .min_by(|x, y| x.0.total_cmp(&y.0));
+    best.map(|(t, spot)| BoundaryHit {
+        t,
+        point: [a[0] + t * e[0], a[1] + t * e[1]],
+        spot,
+    })
+}
+
 // =========================================================================================
 // Validation
 // =========================================================================================
@@ -1008,6 +1099,71 @@ mod tests {
         let p = circle_polygon([0., 0.], 1.0, 256);
         let a = crate::case::signed_area(&p);
         assert!((a - std::f64::consts::PI).abs() < 1e-3, "{a}");
+    }
+
+    #[test]
+    fn first_boundary_hit_finds_the_nearest_crossing() {
+        let holes = [
+            Hole::Circle {
+                center: [0.5, 0.5],
+                radius: 0.1,
+            },
+            Hole::Polygon {
+                points: vec![[0.7, 0.1], [0.9, 0.1], [0.9, 0.3], [0.7, 0.3]],
+            },
+        ];
+        // from inside to beyond the right edge: hits edge 1 at x = 1, t = 0.8 / 1.0
+        let h = first_boundary_hit(&SQUARE, &holes, [0.2, 0.9], [1.2, 0.9]).unwrap();
+        assert!(
+            (h.t - 0.8).abs() < 1e-12 && (h.point[0] - 1.0).abs() < 1e-12,
+            "{h:?}"
+        );
+        assert!(matches!(h.spot, MouthSpot::Outer { edge: 1, t } if (t - 0.9).abs() < 1e-12));
+        // towards the circle: the near root, at x = 0.4 (angle 180 deg)
+        let h = first_boundary_hit(&SQUARE, &holes, [0.1, 0.5], [0.9, 0.5]).unwrap();
+        assert!((h.point[0] - 0.4).abs() < 1e-12, "{h:?}");
+        match h.spot {
+            MouthSpot::Hole {
+                hole: 0,
+                spot: HoleSpot::Angle(a),
+            } => {
+                assert!((a.abs() - std::f64::consts::PI).abs() < 1e-12)
+            }
+            other => panic!("{other:?}"),
+        }
+        // into the square hole through its left edge (edge 3, from (0.7, 0.3) to (0.7, 0.1))
+        let h = first_boundary_hit(&SQUARE, &holes, [0.6, 0.2], [0.8, 0.2]).unwrap();
+        assert!(matches!(
+            h.spot,
+            MouthSpot::Hole {
+                hole: 1,
+                spot: HoleSpot::Edge { edge: 3, .. }
+            }
+        ));
+        // a hit is a valid mouth: the crack ending there passes validation
+        let c = crack(
+            &[
+                [0.0, 0.9],
+                [0.2, 0.9],
+                h_point(&SQUARE, [0.2, 0.9], [1.2, 0.9]),
+            ],
+            CrackEnd::Mouth,
+            CrackEnd::Mouth,
+        );
+        check(&[c], &[]).unwrap();
+        // staying inside, and starting on the boundary going inwards: no hit
+        assert_eq!(
+            first_boundary_hit(&SQUARE, &holes, [0.1, 0.9], [0.3, 0.9]),
+            None
+        );
+        assert_eq!(
+            first_boundary_hit(&SQUARE, &[], [0.0, 0.5], [0.3, 0.5]),
+            None
+        );
+    }
+
+    fn h_point(outer: &[Point], a: Point, b: Point) -> Point {
+        first_boundary_hit(outer, &[], a, b).unwrap().point
     }
 
     #[test]
