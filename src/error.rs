@@ -116,6 +116,11 @@ pub enum Error {
     /// Wrong command-line usage not caught by clap.
     #[error("usage: {0}")]
     Usage(String),
+
+    /// An output file cannot be produced from the data given (an array of the wrong length,
+    /// a non-finite value where the format cannot hold one).
+    #[error("output: {0}")]
+    Output(String),
 }
 
 impl Error {
@@ -125,7 +130,7 @@ impl Error {
     /// 7: paths differ (compare); 1: I/O.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Io { .. } => 1,
+            Error::Io { .. } | Error::Output(_) => 1,
             Error::CaseSyntax { .. }
             | Error::CaseValue { .. }
             | Error::Geometry(_)
