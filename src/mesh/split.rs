@@ -462,10 +462,12 @@ pub fn split_cracks(raw: &RawMesh, geometry: &Geometry) -> Result<Mesh> {
             let v = match (end, found.as_slice()) {
                 (CrackEnd::Mouth, []) => continue,
                 (_, [v]) => *v,
-                (_, []) => return Err(Error::MeshCheck(format!(
+                (_, []) => {
+                    return Err(Error::MeshCheck(format!(
                     "the mesh has no physical point `{name}` for the {which} of crack {i} at {}",
                     fmt_pt(point)
-                ))),
+                )))
+                }
                 (_, many) => {
                     return Err(Error::MeshCheck(format!(
                         "physical point `{name}` holds {} nodes, expected 1",
@@ -1165,6 +1167,50 @@ mod tests {
             e.contains("mouth of crack 0") && e.contains("not split"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn check_rejects_holes_inverted_triangles_and_unclosed_faces() {
+        let b = polar(&[(vec![(4, 0), (3, 0), (2, 0)], CrackEnd::Mouth, CrackEnd::Tip)]);
+        let good = split_cracks(&b.raw, &b.geometry).unwrap();
+        check(&good, &b.geometry, None).unwrap();
+        // a missing triangle leaves free edges inside the body
+        let mut m = good.clone();
+        let k = m
+            .triangles
+            .iter()
+            .position(|t| t.iter().all(|&v| m.crack_side[v as usize] == 0))
+            .unwrap();
+        m.triangles.remove(k);
+        let e = check(&m, &b.geometry, None).unwrap_err().to_string();
+        assert!(e.contains("used by one triangle only"), "{e}");
+        // an inverted triangle is named with its coordinates
+        let mut m = good.clone();
+        m.triangles[3].swap(1, 2);
+        let e = check(&m, &b.geometry, None).unwrap_err().to_string();
+        assert!(
+            e.contains("triangle 3 is inverted") && e.contains("at ("),
+            "{e}"
+        );
+        // faces glued back together: the crack-face edges are no longer free
+        let mut m = good.clone();
+        let twin = m.twin.clone();
+        for t in m.triangles.iter_mut() {
+            *t = t.map(|v| twin[v as usize]);
+        }
+        let e = check(&m, &b.geometry, None).unwrap_err().to_string();
+        assert!(e.contains("crack 0 pair"), "{e}");
+        // swapped faces: the normal points the wrong way
+        let mut m = good.clone();
+        for p in m.pairs.iter_mut() {
+            p.nodes = [p.nodes[2], p.nodes[3], p.nodes[0], p.nodes[1]];
+        }
+        let e = check(&m, &b.geometry, None).unwrap_err().to_string();
+        assert!(e.contains("wrong side"), "{e}");
+        // a node index out of range is an error, not a panic
+        let mut m = good;
+        m.pairs[0].nodes[0] = 1_000_000;
+        assert!(check(&m, &b.geometry, None).is_err());
     }
 
     #[test]
