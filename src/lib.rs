@@ -38,6 +38,7 @@ pub mod material;
 pub mod mesh;
 pub mod output;
 pub mod pipeline;
+pub mod plot;
 pub mod propagate;
 pub mod solver;
 
