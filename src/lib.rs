@@ -40,5 +40,6 @@ pub mod output;
 pub mod pipeline;
 pub mod propagate;
 pub mod solver;
+pub mod statics;
 
 pub use error::{Error, Result};
