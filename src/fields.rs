@@ -2,9 +2,10 @@
 //! evaluated anywhere by barycentric interpolation, with a uniform-grid point locator.
 //!
 //! # Recovery
-//! Linear triangles give one (constant) stress per element. The recovered nodal value is
-//! the area-weighted average over the elements around the node (nodal averaging, the
-//! simplest superconvergent patch recovery for T3):
+//! Linear triangles give one (constant) stress per element. The recovered nodal value is,
+//! by default, the superconvergent patch recovery of Zienkiewicz and Zhu (1992)
+//! ([`Recovery::Spr`]: the least-squares plane through the element values at the centroids
+//! of the triangles around the node), or the area-weighted average ([`Recovery::Average`]):
 //!
 //! ```text
 //!   v_n = sum_{e ∋ n} A_e v_e / sum_{e ∋ n} A_e          (A_e: element area [m^2])
@@ -393,93 +394,220 @@ impl<'a> TriangleLocator<'a> {
 
 /// A continuous nodal field recovered from element values (module doc), over all the
 /// triangles of a mesh or over a subset (a tip patch, [`crate::criterion::TipPatch`]).
+///
+/// Two parts: the *located* triangles (where [`Self::eval`] answers) and the *recovery*
+/// triangles (whose element values enter the nodal fits: every triangle touching a node of
+/// a located triangle, so that subset values equal whole-mesh values).
 #[derive(Debug, Clone)]
 pub struct RecoveredField<'a> {
     locator: TriangleLocator<'a>,
+    method: Recovery,
     /// Global node -> slot in `nodal` (`u32::MAX` for nodes outside the subset).
     slot: Vec<u32>,
+    /// Global node of each slot.
+    slot_node: Vec<u32>,
     nodal: Vec<[f64; N_COMP]>,
-    /// Scratch: sum of element areas at each slot \[m^2\].
-    weights: Vec<f64>,
+    /// Recovery triangles (indices into `mesh.triangles`).
+    recovery: Vec<u32>,
+    /// CSR: positions in `recovery` of the triangles around slot s are
+    /// `patch[patch_start[s]..patch_start[s + 1]]`.
+    patch_start: Vec<u32>,
+    patch: Vec<u32>,
+    /// Scratch: element values and centroids of the recovery triangles.
+    elem: Vec<[f64; N_COMP]>,
+    centroid: Vec<[f64; 2]>,
+    area: Vec<f64>,
+}
+
+/// How nodal values are recovered from constant element values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Recovery {
+    /// Superconvergent patch recovery (Zienkiewicz and Zhu 1992): at each node, the
+    /// least-squares plane v(x) = a + b (x - x_n) + c (y - y_n) through the element values
+    /// at the centroids of the triangles around the node; the nodal value is a. Falls back
+    /// to [`Recovery::Average`] at nodes with fewer than three triangles or collinear
+    /// centroids. Default: on unstructured meshes plain averaging has an O(h) noise whose
+    /// derivative along a ring does not vanish with h, which spoils the ring extrema.
+    #[default]
+    Spr,
+    /// Area-weighted average of the element values around the node (module doc).
+    Average,
 }
 
 impl<'a> RecoveredField<'a> {
-    /// Recover over the whole mesh. `elem_values[e] = [s_xx, s_yy, s_xy, W]` of triangle e
-    /// (any source: small strain from [`linear_element_fields`], Cauchy stress from a
-    /// finite-strain solver, ...). Entries beyond `mesh.triangles.len()` are ignored; a
-    /// short slice leaves the missing elements out of the averages.
+    /// Recover over the whole mesh with [`Recovery::Spr`]. `elem_values[e] = [s_xx, s_yy,
+    /// s_xy, W]` of triangle e (any source: small strain from [`linear_element_fields`],
+    /// Cauchy stress from a finite-strain solver, ...); missing entries count as zero.
     pub fn new(mesh: &'a Mesh, elem_values: &[[f64; N_COMP]]) -> Self {
-        let locator = TriangleLocator::new(mesh);
-        let slot: Vec<u32> = (0..mesh.n_nodes() as u32).collect();
-        let mut f = RecoveredField {
-            locator,
-            slot,
-            nodal: vec![[0.0; N_COMP]; mesh.n_nodes()],
-            weights: vec![0.0; mesh.n_nodes()],
-        };
-        let all: Vec<u32> = (0..mesh.triangles.len().min(elem_values.len()) as u32).collect();
-        f.recover(&all, |e| elem_values[e]);
+        Self::with_method(mesh, elem_values, Recovery::Spr)
+    }
+
+    /// [`Self::new`] with a chosen recovery method.
+    pub fn with_method(mesh: &'a Mesh, elem_values: &[[f64; N_COMP]], method: Recovery) -> Self {
+        let all: Vec<u32> = (0..mesh.triangles.len() as u32).collect();
+        let mut f = Self::subset(mesh, &all, method);
+        f.recover(|e| elem_values.get(e).copied().unwrap_or([0.0; N_COMP]));
         f
     }
 
-    /// A field located over the triangles `located` whose nodal values will be recovered
-    /// from the elements `recovery` (must include every triangle around every node of
-    /// `located` for exact averages). Values start at zero: call [`Self::recover`].
-    pub fn subset(mesh: &'a Mesh, located: &[u32]) -> Self {
+    /// A field located over the triangles `located` (indices into `mesh.triangles`),
+    /// recovered from the triangles around their nodes. Values start at zero: call
+    /// [`Self::recover`]. Building costs O(all triangles); recovering only the subset.
+    pub fn subset(mesh: &'a Mesh, located: &[u32], method: Recovery) -> Self {
         let locator = TriangleLocator::with_triangles(mesh, located);
         let mut slot = vec![u32::MAX; mesh.n_nodes()];
-        let mut n = 0u32;
+        let mut slot_node = Vec::new();
         for &t in located {
             for &v in &mesh.triangles[t as usize] {
                 if slot[v as usize] == u32::MAX {
-                    slot[v as usize] = n;
-                    n += 1;
+                    slot[v as usize] = slot_node.len() as u32;
+                    slot_node.push(v);
                 }
             }
         }
+        let ns = slot_node.len();
+        let recovery: Vec<u32> = if located.len() == mesh.triangles.len() {
+            located.to_vec()
+        } else {
+            (0..mesh.triangles.len() as u32)
+                .filter(|&t| {
+                    mesh.triangles[t as usize]
+                        .iter()
+                        .any(|&v| slot[v as usize] != u32::MAX)
+                })
+                .collect()
+        };
+        let mut patch_start = vec![0u32; ns + 1];
+        for &t in &recovery {
+            for &v in &mesh.triangles[t as usize] {
+                let s = slot[v as usize];
+                if s != u32::MAX {
+                    patch_start[s as usize + 1] += 1;
+                }
+            }
+        }
+        for s in 0..ns {
+            patch_start[s + 1] += patch_start[s];
+        }
+        let mut fill = patch_start[..ns].to_vec();
+        let mut patch = vec![0u32; patch_start[ns] as usize];
+        for (i, &t) in recovery.iter().enumerate() {
+            for &v in &mesh.triangles[t as usize] {
+                let s = slot[v as usize];
+                if s != u32::MAX {
+                    patch[fill[s as usize] as usize] = i as u32;
+                    fill[s as usize] += 1;
+                }
+            }
+        }
+        let centroid: Vec<[f64; 2]> = recovery
+            .iter()
+            .map(|&t| {
+                let x = triangle_coords(mesh, t as usize);
+                [
+                    (x[0][0] + x[1][0] + x[2][0]) / 3.0,
+                    (x[0][1] + x[1][1] + x[2][1]) / 3.0,
+                ]
+            })
+            .collect();
+        let area: Vec<f64> = recovery
+            .iter()
+            .map(|&t| T3::new(triangle_coords(mesh, t as usize)).area.abs())
+            .collect();
         RecoveredField {
             locator,
+            method,
             slot,
-            nodal: vec![[0.0; N_COMP]; n as usize],
-            weights: vec![0.0; n as usize],
+            slot_node,
+            nodal: vec![[0.0; N_COMP]; ns],
+            elem: vec![[0.0; N_COMP]; recovery.len()],
+            recovery,
+            patch_start,
+            patch,
+            centroid,
+            area,
         }
     }
 
-    /// Recompute the nodal values by area-weighted averaging of `value(e)` over the
-    /// triangles `recovery` (indices into `mesh.triangles`); nodes outside the field's
-    /// subset are skipped. No allocation.
-    pub fn recover(&mut self, recovery: &[u32], value: impl Fn(usize) -> [f64; N_COMP]) {
+    /// Recompute the nodal values from `value(e) = [s_xx, s_yy, s_xy, W]` of triangle e;
+    /// `value` is called once for each recovery triangle only. No allocation.
+    pub fn recover(&mut self, value: impl Fn(usize) -> [f64; N_COMP]) {
+        for (v, &t) in self.elem.iter_mut().zip(&self.recovery) {
+            *v = value(t as usize);
+        }
         let mesh = self.locator.mesh;
-        for v in self.nodal.iter_mut() {
-            *v = [0.0; N_COMP];
-        }
-        let weight_sum = &mut self.weights;
-        for w in weight_sum.iter_mut() {
-            *w = 0.0;
-        }
-        for &e in recovery {
-            let e = e as usize;
-            let a = T3::new(triangle_coords(mesh, e)).area.abs();
-            let ve = value(e);
-            for &n in &mesh.triangles[e] {
-                let s = self.slot[n as usize];
-                if s == u32::MAX {
-                    continue;
+        for s in 0..self.nodal.len() {
+            let ids = &self.patch[self.patch_start[s] as usize..self.patch_start[s + 1] as usize];
+            let xn = mesh.nodes[self.slot_node[s] as usize];
+            let spr = match self.method {
+                Recovery::Spr if ids.len() >= 3 => self.spr_fit(ids, xn),
+                _ => None,
+            };
+            self.nodal[s] = spr.unwrap_or_else(|| {
+                let (mut acc, mut w) = ([0.0; N_COMP], 0.0);
+                for &i in ids {
+                    let a = self.area[i as usize];
+                    w += a;
+                    for k in 0..N_COMP {
+                        acc[k] += a * self.elem[i as usize][k];
+                    }
                 }
-                let s = s as usize;
-                weight_sum[s] += a;
+                if w > 0.0 {
+                    for x in acc.iter_mut() {
+                        *x /= w;
+                    }
+                }
+                acc
+            });
+        }
+    }
+
+    /// Least-squares plane through the patch's centroid values, evaluated at the node
+    /// (see [`Recovery::Spr`]); `None` if the normal matrix is near-singular.
+    fn spr_fit(&self, ids: &[u32], xn: [f64; 2]) -> Option<[f64; N_COMP]> {
+        // Scale the offsets by the patch size for conditioning.
+        let mut h: f64 = 0.0;
+        for &i in ids {
+            let c = self.centroid[i as usize];
+            h = h.max((c[0] - xn[0]).abs()).max((c[1] - xn[1]).abs());
+        }
+        if h <= 0.0 {
+            return None;
+        }
+        let mut m = [[0.0; 3]; 3];
+        let mut rhs = [[0.0; N_COMP]; 3];
+        for &i in ids {
+            let c = self.centroid[i as usize];
+            let p = [1.0, (c[0] - xn[0]) / h, (c[1] - xn[1]) / h];
+            for a in 0..3 {
+                for b in 0..3 {
+                    m[a][b] += p[a] * p[b];
+                }
                 for k in 0..N_COMP {
-                    self.nodal[s][k] += a * ve[k];
+                    rhs[a][k] += p[a] * self.elem[i as usize][k];
                 }
             }
         }
-        for (v, &w) in self.nodal.iter_mut().zip(weight_sum.iter()) {
-            if w > 0.0 {
-                for x in v.iter_mut() {
-                    *x /= w;
-                }
-            }
+        // Cramer's rule for the constant coefficient a (first unknown).
+        let det3 = |m: &[[f64; 3]; 3]| {
+            m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+                - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+        };
+        let det = det3(&m);
+        let tr = m[0][0] + m[1][1] + m[2][2];
+        if !(det > 1e-8 * tr * tr * tr) {
+            return None;
         }
+        let mut out = [0.0; N_COMP];
+        for k in 0..N_COMP {
+            let mut mk = m;
+            for a in 0..3 {
+                mk[a][0] = rhs[a][k];
+            }
+            out[k] = det3(&mk) / det;
+        }
+        Some(out)
     }
 
     /// The field at `p`, interpolated in the containing triangle, preferring side
@@ -511,6 +639,11 @@ impl<'a> RecoveredField<'a> {
     pub fn nodal(&self, n: usize) -> Option<[f64; N_COMP]> {
         let s = *self.slot.get(n)?;
         (s != u32::MAX).then(|| self.nodal[s as usize])
+    }
+
+    /// The triangles whose element values [`Self::recover`] reads.
+    pub fn recovery_triangles(&self) -> &[u32] {
+        &self.recovery
     }
 
     /// The locator the field evaluates with.

@@ -1,0 +1,163 @@
+//! Shared test support (not a test itself): a hand-built cracked disk mesh and the
+//! Williams near-tip displacement field. Included by `#[path]` from the direction and
+//! mapping tests.
+//!
+//! ```text
+//!            theta = +pi (plus face, y = 0+)
+//!   (-R,0) ======================== o tip (0,0) ---> crack direction +x
+//!            theta = -pi (minus face, y = 0-)
+//!   Polar mesh: n_theta sectors, rings r_1 < ... < r_M = R graded geometrically so that
+//!   cells are about square (dr ~ r dtheta); quads split along alternating diagonals
+//!   (plus a per-cell jitter of the diagonal choice) so the mesh has no mirror symmetry.
+//! ```
+#![allow(dead_code)]
+
+use tearpath::mesh::{CrackPair, Mesh, Tip};
+
+/// The cracked disk of radius `big_r` \[m\] with the crack along the negative x axis to the
+/// origin. Innermost ring radius `r1` \[m\], `n_theta` sectors. The plus face is the upper
+/// one (n = t rotated +90 deg, t = +x from the crack's first point (-R, 0) to the tip).
+/// Returns the mesh and the indices of the nodes on the outer circle.
+pub fn polar_crack_disk(big_r: f64, r1: f64, n_theta: usize, seed: u64) -> (Mesh, Vec<usize>) {
+    let dth = 2.0 * std::f64::consts::PI / n_theta as f64;
+    let growth = 1.0 + dth;
+    let m = (((big_r / r1).ln() / growth.ln()).round() as usize).max(1);
+    let radii: Vec<f64> = (0..=m)
+        .map(|i| {
+            if i == 0 {
+                0.0
+            } else {
+                r1 * (big_r / r1).powf((i - 1) as f64 / (m - 1).max(1) as f64)
+            }
+        })
+        .collect();
+    let mut nodes = vec![[0.0, 0.0]];
+    let mut crack_side = vec![2i8];
+    // id(i, k): ring i >= 1, angle index k in 0..=n_theta (k = 0 and n_theta are the two
+    // faces of the crack).
+    let id = |i: usize, k: usize| 1 + (i - 1) * (n_theta + 1) + k;
+    for &r in &radii[1..] {
+        for k in 0..=n_theta {
+            let th = -std::f64::consts::PI + k as f64 * dth;
+            let p = if k == 0 || k == n_theta {
+                [-r, 0.0]
+            } else {
+                [r * th.cos(), r * th.sin()]
+            };
+            nodes.push(p);
+            crack_side.push(if k == 0 {
+                -1
+            } else if k == n_theta {
+                1
+            } else {
+                0
+            });
+        }
+    }
+    let nn = nodes.len();
+    let mut twin: Vec<u32> = (0..nn as u32).collect();
+    for i in 1..=m {
+        twin[id(i, n_theta)] = id(i, 0) as u32;
+    }
+    let mut rng = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    let mut coin = || {
+        rng = rng
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        if seed == 0 {
+            true
+        } else {
+            (rng >> 33) & 1 == 1
+        }
+    };
+    let mut triangles = Vec::new();
+    for k in 0..n_theta {
+        triangles.push([0u32, id(1, k) as u32, id(1, k + 1) as u32]);
+    }
+    for i in 1..m {
+        for k in 0..n_theta {
+            let (a, b, c, d) = (
+                id(i, k) as u32,
+                id(i + 1, k) as u32,
+                id(i + 1, k + 1) as u32,
+                id(i, k + 1) as u32,
+            );
+            if coin() {
+                triangles.push([a, b, c]);
+                triangles.push([a, c, d]);
+            } else {
+                triangles.push([a, b, d]);
+                triangles.push([b, c, d]);
+            }
+        }
+    }
+    // Crack pairs: from the mouth (ring m) to the tip; m0 -> m1 along +x.
+    let mut pairs = Vec::new();
+    for i in (1..=m).rev() {
+        let (outer_m, outer_p) = (id(i, 0) as u32, id(i, n_theta) as u32);
+        let (inner_m, inner_p) = if i == 1 {
+            (0, 0)
+        } else {
+            (id(i - 1, 0) as u32, id(i - 1, n_theta) as u32)
+        };
+        let r_in = radii[i - 1];
+        pairs.push(CrackPair {
+            nodes: [outer_m, inner_m, outer_p, inner_p],
+            crack: 0,
+            segment: 0,
+            s_mid: big_r - 0.5 * (radii[i] + r_in),
+            cohesive: true,
+        });
+    }
+    let boundary: Vec<usize> = (0..=n_theta).map(|k| id(m, k)).collect();
+    let mesh = Mesh {
+        nodes,
+        triangles,
+        pairs,
+        groups: Vec::new(),
+        tips: vec![Tip {
+            node: 0,
+            crack: 0,
+            at_end: true,
+            grows: true,
+            position: [0.0, 0.0],
+            direction: [1.0, 0.0],
+        }],
+        twin,
+        crack_side,
+    };
+    (mesh, boundary)
+}
+
+/// Williams near-tip displacement, plane strain (Anderson, Fracture Mechanics, 3rd ed.,
+/// Table 2.2), crack along -x, theta in \[-pi, pi\] from +x, kappa = 3 - 4 nu:
+///
+/// ```text
+/// u_x = K_I/(2mu) sqrt(r/2pi) cos(t/2) [kappa - 1 + 2 sin^2(t/2)]
+///     + K_II/(2mu) sqrt(r/2pi) sin(t/2) [kappa + 1 + 2 cos^2(t/2)]
+/// u_y = K_I/(2mu) sqrt(r/2pi) sin(t/2) [kappa + 1 - 2 cos^2(t/2)]
+///     - K_II/(2mu) sqrt(r/2pi) cos(t/2) [kappa - 1 - 2 sin^2(t/2)]
+/// ```
+/// `theta` is passed explicitly so the two crack faces (t = +-pi) can be told apart.
+pub fn williams_u(k1: f64, k2: f64, mu: f64, nu: f64, r: f64, theta: f64) -> [f64; 2] {
+    let kappa = 3.0 - 4.0 * nu;
+    let f = (r / (2.0 * std::f64::consts::PI)).sqrt() / (2.0 * mu);
+    let (s, c) = (0.5 * theta).sin_cos();
+    [
+        f * (k1 * c * (kappa - 1.0 + 2.0 * s * s) + k2 * s * (kappa + 1.0 + 2.0 * c * c)),
+        f * (k1 * s * (kappa + 1.0 - 2.0 * c * c) - k2 * c * (kappa - 1.0 - 2.0 * s * s)),
+    ]
+}
+
+/// The polar angle of node `v` of a mesh, using `crack_side` to put crack-face nodes at
+/// +pi (plus, upper face) or -pi (minus, lower face).
+pub fn node_theta(mesh: &Mesh, v: usize) -> f64 {
+    let p = mesh.nodes[v];
+    match mesh.crack_side[v] {
+        1 if p[0] < 0.0 => std::f64::consts::PI,
+        -1 if p[0] < 0.0 => -std::f64::consts::PI,
+        _ => p[1].atan2(p[0]),
+    }
+}

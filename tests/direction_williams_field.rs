@@ -1,0 +1,146 @@
+//! Direction criterion against the closed-form LEFM kink angles.
+//!
+//! Reference: the near-tip Williams field (Anderson, Fracture Mechanics, 3rd ed., Table 2.2,
+//! plane strain) prescribed on the outer circle of a cracked disk; the maximum tangential
+//! stress angle (Erdogan and Sih 1963) and the minimum strain energy density angle (Sih
+//! 1974), `criterion::mts_angle` / `min_sed_angle` (formulas in shared/notes/method.md).
+//!
+//! ```text
+//!             boundary: u = Williams(K_I, K_II) on r = R
+//!          .-----------.
+//!        /               \
+//!       |    rings r_k    |        R = 1 m; rings r = 0.05, 0.075, 0.1 m (5-10 % of R),
+//!   (-R,0)=======o tip     |        14-28 element sizes from the tip
+//!       |    crack faces   |
+//!        \   free         /
+//!          '-----------'
+//! ```
+//!
+//! The exact solution of this boundary-value problem is the Williams field itself (no
+//! T-stress, no higher terms): the whole disk is K-dominant, so the rings only need to be a
+//! few elements away from the tip, where the discretisation error of the singularity has
+//! decayed. The FE solution (static solve), recovered field and ring sampling must give the
+//! sigma_norm maxima within 2 deg of mts_angle and the SED minima within 2 deg of
+//! min_sed_angle, for mixities K_II / K_I from 0 (pure mode I) to infinity (pure mode II).
+//! theta_Range is widened to +-100 deg here: the pure-mode-II angles (-70.53 and -84.3 deg)
+//! lie at or beyond the paper's +-70.5 deg, and a range end is never a local extremum.
+
+#[path = "direction_support/mod.rs"]
+mod support;
+
+use tearpath::case::{Criterion, OnCut, Propagation, Trigger};
+use tearpath::criterion::{choose_direction, min_sed_angle, mts_angle};
+use tearpath::fields::RecoveredField;
+use tearpath::mesh::Mesh;
+use tearpath::statics::StaticProblem;
+
+const E: f64 = 14.2e9;
+const NU: f64 = 0.35;
+
+fn settings() -> Propagation {
+    Propagation {
+        increment_length: 0.01,
+        criterion: Criterion::Mean,
+        theta_range_rad: 100f64.to_radians(),
+        ring_radii: vec![0.05, 0.075, 0.1],
+        angle_step_rad: 0.5f64.to_radians(),
+        trigger: Trigger::Stress(1.0),
+        max_increments: 1,
+        on_cut: OnCut::Stop,
+    }
+}
+
+/// Solve the disk with the Williams boundary displacement and return the errors (deg) of
+/// every ring's sigma_norm and SED angle against the closed forms.
+fn angle_errors(mesh: &Mesh, boundary: &[usize], beta_deg: f64) -> (Vec<f64>, Vec<f64>, f64, f64) {
+    let lambda = E * NU / ((1.0 + NU) * (1.0 - 2.0 * NU));
+    let mu = E / (2.0 * (1.0 + NU));
+    let k = 1.0e6; // Pa sqrt(m)
+    let (k1, k2) = (
+        k * beta_deg.to_radians().cos(),
+        k * beta_deg.to_radians().sin(),
+    );
+    let mut prob = StaticProblem::new(mesh, lambda, mu, 1.0);
+    for &v in boundary {
+        let p = mesh.nodes[v];
+        let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+        let u = support::williams_u(k1, k2, mu, NU, r, support::node_theta(mesh, v));
+        prob.fix(v, 0, u[0]).fix(v, 1, u[1]);
+    }
+    let u = prob.solve().expect("static solve");
+    let material = tearpath::case::Material {
+        model: tearpath::case::MaterialModel::LinearElastic,
+        young_modulus: E,
+        poisson_ratio: NU,
+        density: 2400.0,
+    };
+    let elem = tearpath::fields::linear_element_fields(mesh, &material, 1.0, &u);
+    let field = RecoveredField::new(mesh, &elem);
+    let d = choose_direction(&field, [0.0, 0.0], [1.0, 0.0], &settings());
+    let t_mts = mts_angle(k1, k2).to_degrees();
+    let t_sed = min_sed_angle(k1, k2, NU).to_degrees();
+    let en: Vec<f64> = d
+        .theta_norm_deg
+        .iter()
+        .map(|t| t.map_or(f64::INFINITY, |t| t - t_mts))
+        .collect();
+    let es: Vec<f64> = d
+        .theta_sed_deg
+        .iter()
+        .map(|t| t.map_or(f64::INFINITY, |t| t - t_sed))
+        .collect();
+    (en, es, t_mts, t_sed)
+}
+
+fn check(mesh: &Mesh, boundary: &[usize], label: &str) {
+    let mut worst: f64 = 0.0;
+    for beta in [0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0] {
+        let (en, es, t_mts, t_sed) = angle_errors(mesh, boundary, beta);
+        println!(
+            "{label}: atan(K_II/K_I) = {beta:4.1} deg: MTS {t_mts:7.2} deg, errors {:?}; min SED {t_sed:7.2} deg, errors {:?}",
+            en.iter().map(|e| (e * 100.0).round() / 100.0).collect::<Vec<_>>(),
+            es.iter().map(|e| (e * 100.0).round() / 100.0).collect::<Vec<_>>()
+        );
+        for e in en.iter().chain(&es) {
+            worst = worst.max(e.abs());
+        }
+    }
+    println!("{label}: worst ring-angle error {worst:.2} deg");
+    assert!(
+        worst < 2.0,
+        "{label}: worst ring-angle error {worst:.2} deg exceeds 2 deg"
+    );
+}
+
+#[test]
+fn ring_directions_match_mts_and_min_sed_on_a_polar_mesh() {
+    // 144 sectors (2.5 deg), innermost ring 3.5e-3 m: element size ~ 2.2e-3 m at r = 0.05.
+    let (mesh, boundary) = support::polar_crack_disk(1.0, 0.0035, 144, 7);
+    println!(
+        "polar mesh: {} nodes, {} triangles",
+        mesh.nodes.len(),
+        mesh.triangles.len()
+    );
+    check(&mesh, &boundary, "polar");
+}
+
+#[test]
+#[ignore]
+fn explore() {
+    let nt: usize = std::env::var("NT")
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(144);
+    let seed: u64 = std::env::var("SEED")
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(7);
+    let r1: f64 = std::env::var("R1")
+        .map(|s| s.parse().unwrap())
+        .unwrap_or(0.0035);
+    let (mesh, boundary) = support::polar_crack_disk(1.0, r1, nt, seed);
+    println!(
+        "polar mesh: {} nodes, {} triangles",
+        mesh.nodes.len(),
+        mesh.triangles.len()
+    );
+    check(&mesh, &boundary, "explore");
+}
