@@ -161,3 +161,117 @@ pub fn node_theta(mesh: &Mesh, v: usize) -> f64 {
         _ => p[1].atan2(p[0]),
     }
 }
+
+/// The square [-1, 1]^2 with an edge crack along y = 0 from the mouth (-1, 0) to the tip
+/// (0, 0), on an n x n grid (n even) whose interior nodes off the crack line are moved
+/// randomly by up to `jitter` x the grid step; cells are split along random diagonals.
+/// Crack-line nodes with x < 0 are split: the original is the minus (lower) face, the copy
+/// the plus (upper) face.
+///
+/// ```text
+///   (-1,1) +-----------+ (1,1)
+///          |           |
+///   mouth  o=====o tip |     plus face above, minus face below
+///          |           |
+///  (-1,-1) +-----------+ (1,-1)
+/// ```
+pub fn square_edge_crack(n: usize, jitter: f64, seed: u64) -> Mesh {
+    assert!(n % 2 == 0);
+    let h = 2.0 / n as f64;
+    let mut rng = seed.wrapping_mul(0x9E3779B97F4A7C15).wrapping_add(12345);
+    let mut uniform = || {
+        rng = rng
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((rng >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let mut nodes = Vec::new();
+    let grid = |i: usize, j: usize| j * (n + 1) + i;
+    for j in 0..=n {
+        for i in 0..=n {
+            let mut p = [-1.0 + h * i as f64, -1.0 + h * j as f64];
+            if i > 0 && i < n && j > 0 && j < n && j != n / 2 {
+                p[0] += jitter * h * uniform();
+                p[1] += jitter * h * uniform();
+            }
+            nodes.push(p);
+        }
+    }
+    let mut crack_side = vec![0i8; nodes.len()];
+    let mut twin: Vec<u32> = (0..nodes.len() as u32).collect();
+    let jc = n / 2;
+    let mut plus = vec![usize::MAX; n + 1];
+    for i in 0..jc {
+        let orig = grid(i, jc);
+        crack_side[orig] = -1;
+        plus[i] = nodes.len();
+        nodes.push(nodes[orig]);
+        crack_side.push(1);
+        twin.push(orig as u32);
+    }
+    crack_side[grid(jc, jc)] = 2;
+    // Node used by a cell corner: upper cells (j >= jc) take the plus copy on the crack row.
+    let corner = |i: usize, j: usize, upper: bool| -> u32 {
+        if j == jc && i < jc && upper {
+            plus[i] as u32
+        } else {
+            grid(i, j) as u32
+        }
+    };
+    let mut coin = || uniform() > 0.0;
+    let mut triangles = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let upper = j >= jc;
+            let (a, b, c, d) = (
+                corner(i, j, upper),
+                corner(i + 1, j, upper),
+                corner(i + 1, j + 1, upper),
+                corner(i, j + 1, upper),
+            );
+            if coin() {
+                triangles.push([a, b, c]);
+                triangles.push([a, c, d]);
+            } else {
+                triangles.push([a, b, d]);
+                triangles.push([b, c, d]);
+            }
+        }
+    }
+    let mut pairs = Vec::new();
+    for i in 0..jc {
+        let m1 = if i + 1 == jc {
+            grid(jc, jc)
+        } else {
+            grid(i + 1, jc)
+        };
+        let p1 = if i + 1 == jc {
+            grid(jc, jc)
+        } else {
+            plus[i + 1]
+        };
+        pairs.push(CrackPair {
+            nodes: [grid(i, jc) as u32, m1 as u32, plus[i] as u32, p1 as u32],
+            crack: 0,
+            segment: 0,
+            s_mid: (i as f64 + 0.5) * h,
+            cohesive: true,
+        });
+    }
+    Mesh {
+        nodes,
+        triangles,
+        pairs,
+        groups: Vec::new(),
+        tips: vec![Tip {
+            node: grid(jc, jc) as u32,
+            crack: 0,
+            at_end: true,
+            grows: true,
+            position: [0.0, 0.0],
+            direction: [1.0, 0.0],
+        }],
+        twin,
+        crack_side,
+    }
+}
