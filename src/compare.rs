@@ -22,6 +22,7 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
+use crate::fields::closest_on_segment;
 
 /// A polyline \[m\].
 pub type Polyline = Vec<[f64; 2]>;
@@ -35,20 +36,9 @@ pub fn point_polyline_distance(p: [f64; 2], b: &[[f64; 2]]) -> f64 {
     if b.len() == 1 {
         return ((p[0] - b[0][0]).powi(2) + (p[1] - b[0][1]).powi(2)).sqrt();
     }
-    let mut best = f64::INFINITY;
-    for w in b.windows(2) {
-        let (a, c) = (w[0], w[1]);
-        let e = [c[0] - a[0], c[1] - a[1]];
-        let ee = e[0] * e[0] + e[1] * e[1];
-        let s = if ee > 0.0 {
-            (((p[0] - a[0]) * e[0] + (p[1] - a[1]) * e[1]) / ee).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let q = [a[0] + s * e[0], a[1] + s * e[1]];
-        best = best.min(((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt());
-    }
-    best
+    b.windows(2)
+        .map(|w| closest_on_segment(p, w[0], w[1]).1)
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn length(a: &[[f64; 2]]) -> f64 {
@@ -86,15 +76,20 @@ fn spacing(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
     }
 }
 
+/// Distance when a polyline is empty: 0 if both are, infinite if one is.
+fn empty_distance(a: &[[f64; 2]], b: &[[f64; 2]]) -> Option<f64> {
+    match (a.is_empty(), b.is_empty()) {
+        (true, true) => Some(0.0),
+        (false, false) => None,
+        _ => Some(f64::INFINITY),
+    }
+}
+
 /// Symmetric Hausdorff distance between two polylines \[m\] (module doc); infinite if one
 /// is empty and the other not.
 pub fn hausdorff(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
-    if a.is_empty() || b.is_empty() {
-        return if a.is_empty() && b.is_empty() {
-            0.0
-        } else {
-            f64::INFINITY
-        };
+    if let Some(d) = empty_distance(a, b) {
+        return d;
     }
     let h = spacing(a, b);
     let mut d: f64 = 0.0;
@@ -106,12 +101,8 @@ pub fn hausdorff(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
 /// Mean distance between two polylines \[m\] (module doc): arc-length average over both of
 /// the distance to the other. For two single points, their distance.
 pub fn mean_distance(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
-    if a.is_empty() || b.is_empty() {
-        return if a.is_empty() && b.is_empty() {
-            0.0
-        } else {
-            f64::INFINITY
-        };
+    if let Some(d) = empty_distance(a, b) {
+        return d;
     }
     let h = spacing(a, b);
     let (mut num, mut den) = (0.0, 0.0);
@@ -163,9 +154,11 @@ pub fn read_path_file(path: &Path) -> Result<Vec<Polyline>> {
                 .and_then(|a| Some([a[0].as_f64()?, a[1].as_f64()?]));
             match xy {
                 Some(xy) if xy[0].is_finite() && xy[1].is_finite() => line.push(xy),
-                _ => return Err(bad(format!(
+                _ => {
+                    return Err(bad(format!(
                     "`cracks[{i}].points[{j}]` is {p}, expected [x, y] with two finite numbers (m)"
-                ))),
+                )))
+                }
             }
         }
         out.push(line);

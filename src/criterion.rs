@@ -64,7 +64,7 @@
 use serde::Serialize;
 
 use crate::case::{Criterion, Propagation};
-use crate::fields::{triangle_coords, RecoveredField, Recovery, N_COMP};
+use crate::fields::{solve3, triangle_coords, RecoveredField, Recovery, N_COMP};
 use crate::mesh::Mesh;
 
 /// Anything that gives `[s_xx, s_yy, s_xy, W]` at a point, `None` outside the body.
@@ -209,7 +209,7 @@ fn local_maxima(v: &[Option<f64>], theta0: f64, dtheta: f64, w: usize, out: &mut
             [sx[1], sx[2], sx[3]],
             [sx[2], sx[3], sx[4]],
         ];
-        let Some(coef) = solve3(m, sv) else {
+        let Some(coef) = solve3(m, sv, 1e-14) else {
             continue;
         };
         let (c0, c1, c2) = (coef[0], coef[1], coef[2]);
@@ -226,29 +226,6 @@ fn local_maxima(v: &[Option<f64>], theta0: f64, dtheta: f64, w: usize, out: &mut
             index: j,
         });
     }
-}
-
-/// Solve a 3x3 linear system by Cramer's rule; `None` if singular.
-fn solve3(m: [[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
-    let det = |m: &[[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-    };
-    let d = det(&m);
-    let scale = m.iter().flatten().fold(0.0f64, |a, &b| a.max(b.abs()));
-    if !(d.abs() > 1e-14 * scale * scale * scale) {
-        return None;
-    }
-    let mut x = [0.0; 3];
-    for k in 0..3 {
-        let mut mk = m;
-        for a in 0..3 {
-            mk[a][k] = r[a];
-        }
-        x[k] = det(&mk) / d;
-    }
-    Some(x)
 }
 
 /// Choose the direction theta_P at one tip (module doc). `tip` \[m\]; `crack_dir` a unit

@@ -68,16 +68,7 @@ pub fn closest_in_triangle(x: [[f64; 2]; 3], p: [f64; 2]) -> Option<([f64; 3], f
     let mut best = ([0.0; 3], f64::INFINITY);
     for a in 0..3 {
         let (i, j) = (a, (a + 1) % 3);
-        let (xi, xj) = (x[i], x[j]);
-        let e = [xj[0] - xi[0], xj[1] - xi[1]];
-        let ee = e[0] * e[0] + e[1] * e[1];
-        let s = if ee > 0.0 {
-            (((p[0] - xi[0]) * e[0] + (p[1] - xi[1]) * e[1]) / ee).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let q = [xi[0] + s * e[0], xi[1] + s * e[1]];
-        let d = ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt();
+        let (s, d) = closest_on_segment(p, x[i], x[j]);
         if d < best.1 {
             let mut lam = [0.0; 3];
             lam[i] = 1.0 - s;
@@ -86,6 +77,46 @@ pub fn closest_in_triangle(x: [[f64; 2]; 3], p: [f64; 2]) -> Option<([f64; 3], f
         }
     }
     Some(best)
+}
+
+/// Closest point of the segment a-b to `p`: its parameter s in \[0, 1\] (q = a + s (b - a))
+/// and the distance |p - q| \[m\].
+pub fn closest_on_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64) {
+    let e = [b[0] - a[0], b[1] - a[1]];
+    let ee = e[0] * e[0] + e[1] * e[1];
+    let s = if ee > 0.0 {
+        (((p[0] - a[0]) * e[0] + (p[1] - a[1]) * e[1]) / ee).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let q = [a[0] + s * e[0], a[1] + s * e[1]];
+    (s, ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2)).sqrt())
+}
+
+/// Determinant of a 3x3 matrix.
+pub fn det3(m: &[[f64; 3]; 3]) -> f64 {
+    m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+}
+
+/// Solve the 3x3 system m x = r by Cramer's rule; `None` if |det m| is below
+/// `rel_tol` x (largest entry)^3.
+pub fn solve3(m: [[f64; 3]; 3], r: [f64; 3], rel_tol: f64) -> Option<[f64; 3]> {
+    let d = det3(&m);
+    let scale = m.iter().flatten().fold(0.0f64, |a, &b| a.max(b.abs()));
+    if !(d.abs() > rel_tol * scale * scale * scale) {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for k in 0..3 {
+        let mut mk = m;
+        for a in 0..3 {
+            mk[a][k] = r[a];
+        }
+        x[k] = det3(&mk) / d;
+    }
+    Some(x)
 }
 
 /// Side of each triangle from its nodes' `crack_side` (see the module doc).
@@ -588,24 +619,10 @@ impl<'a> RecoveredField<'a> {
                 }
             }
         }
-        // Cramer's rule for the constant coefficient a (first unknown).
-        let det3 = |m: &[[f64; 3]; 3]| {
-            m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-                - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-        };
-        let det = det3(&m);
-        let tr = m[0][0] + m[1][1] + m[2][2];
-        if !(det > 1e-8 * tr * tr * tr) {
-            return None;
-        }
+        // The constant coefficient a (first unknown) of each component.
         let mut out = [0.0; N_COMP];
         for k in 0..N_COMP {
-            let mut mk = m;
-            for a in 0..3 {
-                mk[a][0] = rhs[a][k];
-            }
-            out[k] = det3(&mk) / det;
+            out[k] = solve3(m, [rhs[0][k], rhs[1][k], rhs[2][k]], 1e-8)?[0];
         }
         Some(out)
     }
@@ -679,14 +696,13 @@ pub fn linear_element_value(
 ) -> [f64; N_COMP] {
     let tri = mesh.triangles[e];
     let t3 = T3::new(triangle_coords(mesh, e));
-    let mut ue = [[0.0; 2]; 3];
-    for a in 0..3 {
-        let n = tri[a] as usize;
-        ue[a] = [
+    let ue = tri.map(|n| {
+        let n = n as usize;
+        [
             u.get(2 * n).copied().unwrap_or(0.0),
             u.get(2 * n + 1).copied().unwrap_or(0.0),
-        ];
-    }
+        ]
+    });
     let eps = t3.small_strain(ue);
     let s = linear_stress(lambda, mu, eps);
     [s[0], s[1], s[2], linear_sed(lambda, mu, eps)]

@@ -39,8 +39,7 @@ use faer::{Col, Side};
 
 use crate::element::T3;
 use crate::error::{Error, Result};
-use crate::fields::triangle_coords;
-use crate::material::linear_sed;
+use crate::fields::{det3, linear_element_value, triangle_coords};
 use crate::mesh::Mesh;
 
 /// A linear spring layer on one crack pair (index into `mesh.pairs`): secant normal and
@@ -386,9 +385,7 @@ fn sym3_min_eig(a: [[f64; 3]; 3]) -> f64 {
             *v /= p;
         }
     }
-    let det = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1])
-        - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0])
-        + b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]);
+    let det = det3(&b);
     let r = (det / 2.0).clamp(-1.0, 1.0);
     let phi = r.acos() / 3.0;
     q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos()
@@ -474,17 +471,9 @@ fn spring_stiffness(mesh: &Mesh, s: &Spring, thickness: f64) -> ([usize; 8], [[f
 /// Small-strain strain energy U = sum_e t A_e W_e \[J\] of the displacement `u` (flat).
 pub fn linear_strain_energy(mesh: &Mesh, lambda: f64, mu: f64, thickness: f64, u: &[f64]) -> f64 {
     let mut total = 0.0;
-    for (e, tri) in mesh.triangles.iter().enumerate() {
-        let t3 = T3::new(triangle_coords(mesh, e));
-        let mut ue = [[0.0; 2]; 3];
-        for a in 0..3 {
-            let v = tri[a] as usize;
-            ue[a] = [
-                u.get(2 * v).copied().unwrap_or(0.0),
-                u.get(2 * v + 1).copied().unwrap_or(0.0),
-            ];
-        }
-        total += thickness * t3.area.abs() * linear_sed(lambda, mu, t3.small_strain(ue));
+    for e in 0..mesh.triangles.len() {
+        let area = T3::new(triangle_coords(mesh, e)).area.abs();
+        total += thickness * area * linear_element_value(mesh, lambda, mu, u, e)[3];
     }
     total
 }

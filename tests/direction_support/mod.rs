@@ -84,13 +84,7 @@ pub fn polar_crack_disk(big_r: f64, r1: f64, n_theta: usize, seed: u64) -> (Mesh
                 id(i + 1, k + 1) as u32,
                 id(i, k + 1) as u32,
             );
-            if coin() {
-                triangles.push([a, b, c]);
-                triangles.push([a, c, d]);
-            } else {
-                triangles.push([a, b, d]);
-                triangles.push([b, c, d]);
-            }
+            split_quad(&mut triangles, [a, b, c, d], coin());
         }
     }
     // Crack pairs: from the mouth (ring m) to the tip; m0 -> m1 along +x.
@@ -117,14 +111,7 @@ pub fn polar_crack_disk(big_r: f64, r1: f64, n_theta: usize, seed: u64) -> (Mesh
         triangles,
         pairs,
         groups: Vec::new(),
-        tips: vec![Tip {
-            node: 0,
-            crack: 0,
-            at_end: true,
-            grows: true,
-            position: [0.0, 0.0],
-            direction: [1.0, 0.0],
-        }],
+        tips: vec![tip_at_origin(0)],
         twin,
         crack_side,
     };
@@ -149,6 +136,29 @@ pub fn williams_u(k1: f64, k2: f64, mu: f64, nu: f64, r: f64, theta: f64) -> [f6
         f * (k1 * c * (kappa - 1.0 + 2.0 * s * s) + k2 * s * (kappa + 1.0 + 2.0 * c * c)),
         f * (k1 * s * (kappa + 1.0 - 2.0 * c * c) - k2 * c * (kappa - 1.0 - 2.0 * s * s)),
     ]
+}
+
+/// The growing tip at the origin, crack direction +x.
+fn tip_at_origin(node: u32) -> Tip {
+    Tip {
+        node,
+        crack: 0,
+        at_end: true,
+        grows: true,
+        position: [0.0, 0.0],
+        direction: [1.0, 0.0],
+    }
+}
+
+/// Split the counter-clockwise quad a-b-c-d into two triangles along a-c or b-d.
+fn split_quad(triangles: &mut Vec<[u32; 3]>, [a, b, c, d]: [u32; 4], along_ac: bool) {
+    if along_ac {
+        triangles.push([a, b, c]);
+        triangles.push([a, c, d]);
+    } else {
+        triangles.push([a, b, d]);
+        triangles.push([b, c, d]);
+    }
 }
 
 /// The polar angle of node `v` of a mesh, using `crack_side` to put crack-face nodes at
@@ -229,13 +239,7 @@ pub fn square_edge_crack(n: usize, jitter: f64, seed: u64) -> Mesh {
                 corner(i + 1, j + 1, upper),
                 corner(i, j + 1, upper),
             );
-            if coin() {
-                triangles.push([a, b, c]);
-                triangles.push([a, c, d]);
-            } else {
-                triangles.push([a, b, d]);
-                triangles.push([b, c, d]);
-            }
+            split_quad(&mut triangles, [a, b, c, d], coin());
         }
     }
     let mut pairs = Vec::new();
@@ -263,14 +267,7 @@ pub fn square_edge_crack(n: usize, jitter: f64, seed: u64) -> Mesh {
         triangles,
         pairs,
         groups: Vec::new(),
-        tips: vec![Tip {
-            node: grid(jc, jc) as u32,
-            crack: 0,
-            at_end: true,
-            grows: true,
-            position: [0.0, 0.0],
-            direction: [1.0, 0.0],
-        }],
+        tips: vec![tip_at_origin(grid(jc, jc) as u32)],
         twin,
         crack_side,
     }
