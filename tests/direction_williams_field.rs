@@ -52,7 +52,11 @@ fn settings() -> Propagation {
 
 /// Solve the disk with the Williams boundary displacement and return the errors (deg) of
 /// every ring's sigma_norm and SED angle against the closed forms.
-fn angle_errors(mesh: &Mesh, boundary: &[usize], beta_deg: f64) -> (Vec<f64>, Vec<f64>, f64, f64) {
+fn angle_errors(
+    mesh: &Mesh,
+    boundary: &[usize],
+    beta_deg: f64,
+) -> (Vec<f64>, Vec<f64>, f64, f64, f64) {
     let lambda = E * NU / ((1.0 + NU) * (1.0 - 2.0 * NU));
     let mu = E / (2.0 * (1.0 + NU));
     let k = 1.0e6; // Pa sqrt(m)
@@ -89,13 +93,27 @@ fn angle_errors(mesh: &Mesh, boundary: &[usize], beta_deg: f64) -> (Vec<f64>, Ve
         .iter()
         .map(|t| t.map_or(f64::INFINITY, |t| t - t_sed))
         .collect();
-    (en, es, t_mts, t_sed)
+    // Trigger value against the Williams hoop-stress maximum on the innermost ring:
+    // sigma_tt,max = K_I / sqrt(2 pi r) f(theta_c), computed from the closed-form stress.
+    let r = settings().ring_radii[0];
+    let tc = mts_angle(k1, k2);
+    let hoop = 1.0 / (2.0 * std::f64::consts::PI * r).sqrt()
+        * (0.5 * tc).cos()
+        * (k1 * (0.5 * tc).cos().powi(2) - 1.5 * k2 * tc.sin());
+    let trig_err = d.sigma_norm_max_inner / hoop - 1.0;
+    (en, es, t_mts, t_sed, trig_err)
 }
 
 fn check(mesh: &Mesh, boundary: &[usize], label: &str) {
     let mut worst: f64 = 0.0;
+    let mut worst_trig: f64 = 0.0;
     for beta in [0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0] {
-        let (en, es, t_mts, t_sed) = angle_errors(mesh, boundary, beta);
+        let (en, es, t_mts, t_sed, trig_err) = angle_errors(mesh, boundary, beta);
+        println!(
+            "{label}: trigger value / Williams hoop maximum - 1 = {:.4}",
+            trig_err
+        );
+        worst_trig = worst_trig.max(trig_err.abs());
         println!(
             "{label}: atan(K_II/K_I) = {beta:4.1} deg: MTS {t_mts:7.2} deg, errors {:?}; min SED {t_sed:7.2} deg, errors {:?}",
             en.iter().map(|e| (e * 100.0).round() / 100.0).collect::<Vec<_>>(),
