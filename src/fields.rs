@@ -658,6 +658,14 @@ impl<'a> RecoveredField<'a> {
         (s != u32::MAX).then(|| self.nodal[s as usize])
     }
 
+    /// Recovered values at every node of the mesh (zero outside the subset), e.g. for
+    /// output.
+    pub fn nodal_all(&self) -> Vec<[f64; N_COMP]> {
+        (0..self.slot.len())
+            .map(|n| self.nodal(n).unwrap_or([0.0; N_COMP]))
+            .collect()
+    }
+
     /// The triangles whose element values [`Self::recover`] reads.
     pub fn recovery_triangles(&self) -> &[u32] {
         &self.recovery

@@ -547,6 +547,64 @@ mod tests {
     }
 
     #[test]
+    fn cohesive_springs_across_a_cut_add_their_compliance() {
+        // Two unit squares stacked, [0,1]x[0,1] below and [0,1]x[1,2] above, not sharing
+        // nodes: the interface y = 1 is a crack across the body carried by springs k_n, k_t.
+        // Bottom held in y (and x at one node), top pulled by traction s: uniaxial stress s,
+        // u_y(top) = 2 s (1 - nu^2) / E + s / k_n (plane strain, uniform jump s / k_n).
+        let n = 4;
+        let lower = square_mesh(n, 1.0);
+        let mut m = lower.clone();
+        let off = m.nodes.len() as u32;
+        m.nodes
+            .extend(lower.nodes.iter().map(|p| [p[0], p[1] + 1.0]));
+        m.triangles
+            .extend(lower.triangles.iter().map(|t| t.map(|v| v + off)));
+        let nn = m.nodes.len();
+        m.twin = (0..nn as u32).collect();
+        m.crack_side = vec![0; nn];
+        let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+        for i in 0..n {
+            m.pairs.push(crate::mesh::CrackPair {
+                nodes: [id(i, n), id(i + 1, n), off + id(i, 0), off + id(i + 1, 0)],
+                crack: 0,
+                segment: i,
+                s_mid: (i as f64 + 0.5) / n as f64,
+                cohesive: true,
+            });
+        }
+        let (e, nu, s, t, k_n) = (1.0e9, 0.3, 1.0e6, 0.1, 1.0e9);
+        let lambda = e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+        let mu = e / (2.0 * (1.0 + nu));
+        let mut prob = StaticProblem::new(&m, lambda, mu, t);
+        for i in 0..=n {
+            prob.fix(id(i, 0) as usize, 1, 0.0);
+        }
+        prob.fix(0, 0, 0.0);
+        for i in 0..n {
+            prob.edge_tractions
+                .push(([off + id(i + 1, n), off + id(i, n)], [0.0, s]));
+            prob.springs.push(Spring {
+                pair: i,
+                k_normal: k_n,
+                k_tangent: 0.7 * k_n,
+            });
+        }
+        let u = prob.solve().expect("solve");
+        let expect = 2.0 * s * (1.0 - nu * nu) / e + s / k_n;
+        let top = (off + id(n, n)) as usize;
+        assert!(
+            (u[2 * top + 1] - expect).abs() < 1e-9 * expect,
+            "{} vs {expect}",
+            u[2 * top + 1]
+        );
+        // Without the springs the upper square floats: a clear error.
+        prob.springs.clear();
+        let msg = prob.solve().expect_err("floating").to_string();
+        assert!(msg.contains("not held against rigid-body motion"), "{msg}");
+    }
+
+    #[test]
     fn an_unconstrained_body_is_reported_as_singular() {
         let m = square_mesh(3, 1.0);
         let mut prob = StaticProblem::new(&m, 1.0, 1.0, 1.0);
