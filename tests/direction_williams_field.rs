@@ -37,12 +37,12 @@ use tearpath::statics::StaticProblem;
 const E: f64 = 14.2e9;
 const NU: f64 = 0.35;
 
-fn settings() -> Propagation {
+fn settings(ring_radii: &[f64]) -> Propagation {
     Propagation {
         increment_length: 0.01,
         criterion: Criterion::Mean,
         theta_range_rad: 100f64.to_radians(),
-        ring_radii: vec![0.05, 0.075, 0.1],
+        ring_radii: ring_radii.to_vec(),
         angle_step_rad: 0.5f64.to_radians(),
         trigger: Trigger::Stress(1.0),
         max_increments: 1,
@@ -55,6 +55,7 @@ fn settings() -> Propagation {
 fn angle_errors(
     mesh: &Mesh,
     boundary: &[usize],
+    radii: &[f64],
     beta_deg: f64,
 ) -> (Vec<f64>, Vec<f64>, f64, f64, f64) {
     let lambda = E * NU / ((1.0 + NU) * (1.0 - 2.0 * NU));
@@ -80,7 +81,7 @@ fn angle_errors(
     };
     let elem = tearpath::fields::linear_element_fields(mesh, &material, 1.0, &u);
     let field = RecoveredField::new(mesh, &elem);
-    let d = choose_direction(&field, [0.0, 0.0], [1.0, 0.0], &settings());
+    let d = choose_direction(&field, [0.0, 0.0], [1.0, 0.0], &settings(radii));
     let t_mts = mts_angle(k1, k2).to_degrees();
     let t_sed = min_sed_angle(k1, k2, NU).to_degrees();
     let en: Vec<f64> = d
@@ -95,7 +96,7 @@ fn angle_errors(
         .collect();
     // Trigger value against the Williams hoop-stress maximum on the innermost ring:
     // sigma_tt,max = K_I / sqrt(2 pi r) f(theta_c), computed from the closed-form stress.
-    let r = settings().ring_radii[0];
+    let r = radii[0];
     let tc = mts_angle(k1, k2);
     let hoop = 1.0 / (2.0 * std::f64::consts::PI * r).sqrt()
         * (0.5 * tc).cos()
@@ -104,11 +105,12 @@ fn angle_errors(
     (en, es, t_mts, t_sed, trig_err)
 }
 
-fn check(mesh: &Mesh, boundary: &[usize], label: &str) {
+/// Worst ring-angle error \[deg\] and worst relative trigger-value error over the mixities.
+fn check(mesh: &Mesh, boundary: &[usize], radii: &[f64], label: &str) -> (f64, f64) {
     let mut worst: f64 = 0.0;
     let mut worst_trig: f64 = 0.0;
     for beta in [0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0] {
-        let (en, es, t_mts, t_sed, trig_err) = angle_errors(mesh, boundary, beta);
+        let (en, es, t_mts, t_sed, trig_err) = angle_errors(mesh, boundary, radii, beta);
         println!(
             "{label}: trigger value / Williams hoop maximum - 1 = {:.4}",
             trig_err
@@ -123,11 +125,11 @@ fn check(mesh: &Mesh, boundary: &[usize], label: &str) {
             worst = worst.max(e.abs());
         }
     }
-    println!("{label}: worst ring-angle error {worst:.2} deg");
-    assert!(
-        worst < 2.0,
-        "{label}: worst ring-angle error {worst:.2} deg exceeds 2 deg"
+    println!(
+        "{label}: worst ring-angle error {worst:.2} deg, worst trigger-value error {:.2} %",
+        100.0 * worst_trig
     );
+    (worst, worst_trig)
 }
 
 #[test]
@@ -139,26 +141,14 @@ fn ring_directions_match_mts_and_min_sed_on_a_polar_mesh() {
         mesh.nodes.len(),
         mesh.triangles.len()
     );
-    check(&mesh, &boundary, "polar");
-}
-
-#[test]
-#[ignore]
-fn explore() {
-    let nt: usize = std::env::var("NT")
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(144);
-    let seed: u64 = std::env::var("SEED")
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(7);
-    let r1: f64 = std::env::var("R1")
-        .map(|s| s.parse().unwrap())
-        .unwrap_or(0.0035);
-    let (mesh, boundary) = support::polar_crack_disk(1.0, r1, nt, seed);
-    println!(
-        "polar mesh: {} nodes, {} triangles",
-        mesh.nodes.len(),
-        mesh.triangles.len()
+    let (worst, worst_trig) = check(&mesh, &boundary, &[0.05, 0.075, 0.1], "polar");
+    assert!(
+        worst < 2.0,
+        "worst ring-angle error {worst:.2} deg exceeds 2 deg"
     );
-    check(&mesh, &boundary, "explore");
+    assert!(
+        worst_trig < 0.02,
+        "trigger value off the Williams hoop stress by {:.2} %",
+        100.0 * worst_trig
+    );
 }
