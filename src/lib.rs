@@ -41,5 +41,6 @@ pub mod pipeline;
 pub mod plot;
 pub mod propagate;
 pub mod solver;
+pub mod statics;
 
 pub use error::{Error, Result};
