@@ -63,6 +63,25 @@ impl T3 {
         [h[0][0], h[1][1], h[0][1] + h[1][0]]
     }
 
+    /// Characteristic length for the explicit time step, h = 2A / (longest edge) \[m\]:
+    /// the smallest altitude of the triangle (Belytschko, Liu and Moran, Nonlinear Finite
+    /// Elements, sec. 6.3: dt <= h / c_d for linear elements with lumped mass).
+    pub fn characteristic_length(x: [[f64; 2]; 3]) -> f64 {
+        let two_a = ((x[1][0] - x[0][0]) * (x[2][1] - x[0][1])
+            - (x[2][0] - x[0][0]) * (x[1][1] - x[0][1]))
+            .abs();
+        let mut l_max: f64 = 0.0;
+        for a in 0..3 {
+            let (p, q) = (x[a], x[(a + 1) % 3]);
+            l_max = l_max.max(((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt());
+        }
+        if l_max > 0.0 {
+            two_a / l_max
+        } else {
+            0.0
+        }
+    }
+
     /// Minimum interior angle \[rad\] of the triangle with nodes `x`.
     pub fn min_angle(x: [[f64; 2]; 3]) -> f64 {
         let mut m = f64::INFINITY;

@@ -33,6 +33,57 @@ pub fn linear_sed(lambda: f64, mu: f64, eps: [f64; 3]) -> f64 {
     0.5 * (s[0] * eps[0] + s[1] * eps[1] + s[2] * eps[2])
 }
 
+/// Compressible neo-Hookean, plane strain (F_33 = 1), total Lagrangian:
+///
+///   W(F) = mu/2 (I_1 - 3) - mu ln J + lambda/2 (ln J)^2,   I_1 = tr(F^T F) = F:F + 1,
+///   P = dW/dF = mu (F - F^-T) + lambda ln J F^-T,           J = det F (in-plane),
+///
+/// with the small-strain Lame constants (lambda, mu) \[Pa\] (Bonet and Wood, Nonlinear
+/// Continuum Mechanics, sec. 6.4.3). `f` is row-major `[[F_xX, F_xY], [F_yX, F_yY]]`.
+/// Returns the first Piola-Kirchhoff stress P (row-major, \[Pa\]) and J, or `None` if
+/// J <= 0 (inverted element).
+pub fn neo_hookean_pk1(lambda: f64, mu: f64, f: [[f64; 2]; 2]) -> Option<([[f64; 2]; 2], f64)> {
+    let j = f[0][0] * f[1][1] - f[0][1] * f[1][0];
+    if !(j > 0.0) {
+        return None;
+    }
+    // F^-T = 1/J [[F_yY, -F_yX], [-F_xY, F_xX]]
+    let c = (lambda * j.ln() - mu) / j;
+    Some((
+        [
+            [mu * f[0][0] + c * f[1][1], mu * f[0][1] - c * f[1][0]],
+            [mu * f[1][0] - c * f[0][1], mu * f[1][1] + c * f[0][0]],
+        ],
+        j,
+    ))
+}
+
+/// Cauchy stress `[s_xx, s_yy, s_xy]` \[Pa\] of the neo-Hookean law: sigma = P F^T / J.
+/// `None` if J <= 0.
+pub fn neo_hookean_cauchy(lambda: f64, mu: f64, f: [[f64; 2]; 2]) -> Option<[f64; 3]> {
+    let (p, j) = neo_hookean_pk1(lambda, mu, f)?;
+    let s = |a: usize, b: usize| (p[a][0] * f[b][0] + p[a][1] * f[b][1]) / j;
+    Some([s(0, 0), s(1, 1), s(0, 1)])
+}
+
+/// Out-of-plane Cauchy stress of the plane-strain neo-Hookean law,
+/// s_zz = lambda ln J / J \[Pa\] (F_33 = 1).
+pub fn neo_hookean_stress_zz(lambda: f64, j: f64) -> f64 {
+    lambda * j.ln() / j
+}
+
+/// Stored energy density W \[J/m^3\] per reference volume of the neo-Hookean law.
+/// `None` if J <= 0.
+pub fn neo_hookean_sed(lambda: f64, mu: f64, f: [[f64; 2]; 2]) -> Option<f64> {
+    let j = f[0][0] * f[1][1] - f[0][1] * f[1][0];
+    if !(j > 0.0) {
+        return None;
+    }
+    let i1 = f[0][0] * f[0][0] + f[0][1] * f[0][1] + f[1][0] * f[1][0] + f[1][1] * f[1][1] + 1.0;
+    let l = j.ln();
+    Some(0.5 * mu * (i1 - 3.0) - mu * l + 0.5 * lambda * l * l)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -44,5 +95,29 @@ mod tests {
         assert!((s[0] - (l + 2.0 * m) * 1e-3).abs() < 1e-15);
         assert!((s[1] - l * 1e-3).abs() < 1e-15);
         assert!((linear_sed(l, m, [1e-3, 0.0, 0.0]) - 0.5 * (l + 2.0 * m) * 1e-6).abs() < 1e-18);
+    }
+
+    #[test]
+    fn neo_hookean_pk1_is_the_derivative_of_w_and_linearises_to_hooke() {
+        let (l, m) = (2.0, 3.0);
+        let f = [[1.3, 0.2], [-0.1, 0.9]];
+        let (p, _) = neo_hookean_pk1(l, m, f).unwrap();
+        let h = 1e-6;
+        for a in 0..2 {
+            for b in 0..2 {
+                let (mut fp, mut fm) = (f, f);
+                fp[a][b] += h;
+                fm[a][b] -= h;
+                let d = (neo_hookean_sed(l, m, fp).unwrap() - neo_hookean_sed(l, m, fm).unwrap())
+                    / (2.0 * h);
+                assert!((d - p[a][b]).abs() < 1e-7, "P[{a}][{b}] {} vs {d}", p[a][b]);
+            }
+        }
+        // small strain: Cauchy -> lambda tr(eps) I + 2 mu eps
+        let e = 1e-7;
+        let s = neo_hookean_cauchy(l, m, [[1.0 + e, 0.0], [0.0, 1.0]]).unwrap();
+        let lin = linear_stress(l, m, [e, 0.0, 0.0]);
+        assert!((s[0] - lin[0]).abs() < 1e-12 && (s[1] - lin[1]).abs() < 1e-12);
+        assert!(neo_hookean_pk1(l, m, [[-1.0, 0.0], [0.0, 1.0]]).is_none());
     }
 }

@@ -22,6 +22,7 @@
 pub mod check;
 pub mod msh;
 pub mod split;
+pub mod structured;
 
 use serde::Serialize;
 

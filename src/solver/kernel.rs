@@ -1,0 +1,440 @@
+//! Hot loops of the explicit step: fused strain-stress-force kernels for T3 (linear elastic
+//! and neo-Hookean), the cohesive kernel, and the node passes of the velocity-Verlet step.
+//!
+//! Element data (per triangle, 48 bytes + 12 bytes connectivity):
+//!
+//! ```text
+//!   g = s [dN_1/dX, dN_1/dY, dN_2/dX, dN_2/dY],   s = sqrt(A t)   (A area, t thickness)
+//!   grad N_0 = -(grad N_1 + grad N_2)              (the gradients sum to zero)
+//!
+//!   scaled displacement gradient  H_s = (u_1 - u_0) (x) g_1 + (u_2 - u_0) (x) g_2 = s H
+//!   linear:  sigma_s = lambda tr(H_s) I + mu (H_s + H_s^T) = s sigma
+//!            f_a = A t sigma . grad N_a = sigma_s . g_a              (a = 1, 2; f_0 = -f_1 - f_2)
+//!   neo-Hookean: H = H_s / s, F = I + H, J = det F,
+//!            P = mu F + (lambda ln J - mu) / J cof(F)  (cof F = J F^-T)
+//!            f_a = A t P . grad N_a = (s P) . g_a
+//! ```
+//!
+//! Forces of a part are accumulated into the part's own buffer covering its node range, so
+//! parts run in parallel without atomics; the node pass sums the buffers in part order,
+//! which makes the result independent of the thread count.
+
+use std::ops::Range;
+
+use crate::cohesive::Bilinear;
+
+/// Number of parts the elements are split into. Fixed (not the thread count), so that the
+/// floating-point summation order, hence the result, is the same for any thread count.
+pub(crate) const N_PARTS: usize = 4;
+
+/// Per-triangle geometry, see the module docs.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
+pub(crate) struct TriGeo {
+    /// s grad N_1, s grad N_2 \[m^0\]: `[N1_X, N1_Y, N2_X, N2_Y]` scaled by s.
+    pub g: [f64; 4],
+    /// s = sqrt(A t) \[m^1.5\].
+    pub s: f64,
+    /// 1 / s.
+    pub inv_s: f64,
+}
+
+/// A cohesive element (nodal integration at its two node pairs).
+///
+/// ```text
+///   p0 ------- p1     plus face
+///   m0 ------- m1     minus face; pair k = (m_k, p_k), opening d_k = x(p_k) - x(m_k)
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CohElem {
+    /// Dof index 2 x node of `[m0, m1, p0, p1]`.
+    pub dofs: [u32; 4],
+    /// Weight of each integration point: reference length / 2 x thickness \[m^2\].
+    pub w: f64,
+    /// Reference unit tangent m0 -> m1 (used when the current mid-plane degenerates).
+    pub t_ref: [f64; 2],
+    /// History: maximum effective separation at node pairs 0 and 1 \[m\].
+    pub dmax: [f64; 2],
+    /// Index of the mesh pair.
+    pub pair: u32,
+    /// Failed (fully damaged at both points): no force any more, the faces are free.
+    pub removed: bool,
+}
+
+/// Opening of a cohesive element in the current configuration: per node pair k,
+/// (normal, tangential) components of x(p_k) - x(m_k) \[m\], on the normal of the current
+/// mid-plane (the line through the midpoints of m_k p_k), and that frame (t, n).
+#[inline(always)]
+pub(crate) fn cohesive_opening(
+    c: &CohElem,
+    x: &[f64],
+    u: &[f64],
+) -> ([[f64; 2]; 2], [f64; 2], [f64; 2]) {
+    let pos = |d: u32| {
+        let i = d as usize;
+        [x[i] + u[i], x[i + 1] + u[i + 1]]
+    };
+    let (m0, m1, p0, p1) = (
+        pos(c.dofs[0]),
+        pos(c.dofs[1]),
+        pos(c.dofs[2]),
+        pos(c.dofs[3]),
+    );
+    let tv = [
+        0.5 * (m1[0] + p1[0] - m0[0] - p0[0]),
+        0.5 * (m1[1] + p1[1] - m0[1] - p0[1]),
+    ];
+    let l = (tv[0] * tv[0] + tv[1] * tv[1]).sqrt();
+    let t = if l > 1e-300 {
+        [tv[0] / l, tv[1] / l]
+    } else {
+        c.t_ref
+    };
+    let n = [-t[1], t[0]];
+    let d0 = [p0[0] - m0[0], p0[1] - m0[1]];
+    let d1 = [p1[0] - m1[0], p1[1] - m1[1]];
+    (
+        [
+            [d0[0] * n[0] + d0[1] * n[1], d0[0] * t[0] + d0[1] * t[1]],
+            [d1[0] * n[0] + d1[1] * n[1], d1[0] * t[0] + d1[1] * t[1]],
+        ],
+        t,
+        n,
+    )
+}
+
+/// One part of the element set: a contiguous range of (sorted) triangles, its cohesive
+/// elements, and its own force buffer over the dof range `[lo, lo + f.len())`.
+#[derive(Debug, Clone)]
+pub(crate) struct Part {
+    pub tri: Range<usize>,
+    pub coh: Vec<CohElem>,
+    /// First dof of the buffer.
+    pub lo: usize,
+    /// Internal force f_int on the dofs `lo..lo + f.len()` \[N\].
+    pub f: Vec<f64>,
+    /// Smallest J (scaled by s^2 for the linear kernel) over the part in the last pass.
+    pub min_j: f64,
+    /// Cohesive energy dissipated in the last pass \[J\].
+    pub dissipated: f64,
+}
+
+/// Material constants the kernels read.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Kern {
+    pub lambda: f64,
+    pub mu: f64,
+    pub neo_hookean: bool,
+}
+
+impl Part {
+    /// Internal forces of the part at displacement `u` (flat, all dofs): zero the buffer,
+    /// triangles, then cohesive elements. Records min J and dissipated energy.
+    pub fn forces(
+        &mut self,
+        conn: &[[u32; 3]],
+        geo: &[TriGeo],
+        x: &[f64],
+        u: &[f64],
+        k: &Kern,
+        law: &Bilinear,
+    ) {
+        self.f.fill(0.0);
+        let conn = &conn[self.tri.clone()];
+        let geo = &geo[self.tri.clone()];
+        self.min_j = if k.neo_hookean {
+            tri_neo_hookean(&mut self.f, self.lo, conn, geo, u, k.lambda, k.mu)
+        } else {
+            tri_linear(&mut self.f, self.lo, conn, geo, u, k.lambda, k.mu)
+        };
+        self.dissipated = cohesive_forces(&mut self.f, self.lo, &mut self.coh, x, u, law);
+    }
+}
+
+/// Scatter the forces of one triangle: f_1, f_2 and f_0 = -(f_1 + f_2).
+#[inline(always)]
+fn scatter(f: &mut [f64], i: [usize; 3], f1: [f64; 2], f2: [f64; 2]) {
+    f[i[1]] += f1[0];
+    f[i[1] + 1] += f1[1];
+    f[i[2]] += f2[0];
+    f[i[2] + 1] += f2[1];
+    f[i[0]] -= f1[0] + f2[0];
+    f[i[0] + 1] -= f1[1] + f2[1];
+}
+
+/// Scaled displacement gradient H_s (row-major) of one triangle and the local dof indices.
+#[inline(always)]
+fn grad_s(c: &[u32; 3], g: &TriGeo, u: &[f64], lo: usize) -> ([f64; 4], [usize; 3]) {
+    let (i0, i1, i2) = (2 * c[0] as usize, 2 * c[1] as usize, 2 * c[2] as usize);
+    let (u0x, u0y) = (u[i0], u[i0 + 1]);
+    let (d1x, d1y) = (u[i1] - u0x, u[i1 + 1] - u0y);
+    let (d2x, d2y) = (u[i2] - u0x, u[i2 + 1] - u0y);
+    let g = &g.g;
+    (
+        [
+            d1x * g[0] + d2x * g[2],
+            d1x * g[1] + d2x * g[3],
+            d1y * g[0] + d2y * g[2],
+            d1y * g[1] + d2y * g[3],
+        ],
+        [i0 - lo, i1 - lo, i2 - lo],
+    )
+}
+
+/// Linear elastic T3 forces; returns min over the elements of s^2 det(I + H) (the sign of
+/// J, for the inversion check).
+fn tri_linear(
+    f: &mut [f64],
+    lo: usize,
+    conn: &[[u32; 3]],
+    geo: &[TriGeo],
+    u: &[f64],
+    lambda: f64,
+    mu: f64,
+) -> f64 {
+    let two_mu = 2.0 * mu;
+    let mut min_j = f64::INFINITY;
+    for (c, g) in conn.iter().zip(geo) {
+        let ([h00, h01, h10, h11], i) = grad_s(c, g, u, lo);
+        let tr = lambda * (h00 + h11);
+        let sxx = tr + two_mu * h00;
+        let syy = tr + two_mu * h11;
+        let sxy = mu * (h01 + h10);
+        let j = (g.s + h00) * (g.s + h11) - h01 * h10;
+        min_j = if j < min_j { j } else { min_j };
+        let gg = &g.g;
+        scatter(
+            f,
+            i,
+            [sxx * gg[0] + sxy * gg[1], sxy * gg[0] + syy * gg[1]],
+            [sxx * gg[2] + sxy * gg[3], sxy * gg[2] + syy * gg[3]],
+        );
+    }
+    min_j
+}
+
+/// Neo-Hookean T3 forces (total Lagrangian); returns min J.
+fn tri_neo_hookean(
+    f: &mut [f64],
+    lo: usize,
+    conn: &[[u32; 3]],
+    geo: &[TriGeo],
+    u: &[f64],
+    lambda: f64,
+    mu: f64,
+) -> f64 {
+    let mut min_j = f64::INFINITY;
+    for (c, g) in conn.iter().zip(geo) {
+        let ([h00, h01, h10, h11], i) = grad_s(c, g, u, lo);
+        let r = g.inv_s;
+        let (f00, f01, f10, f11) = (1.0 + r * h00, r * h01, r * h10, 1.0 + r * h11);
+        let j = f00 * f11 - f01 * f10;
+        min_j = if j < min_j { j } else { min_j };
+        // s P = s [mu F + c cof(F)], c = (lambda ln J - mu) / J
+        let cc = g.s * (lambda * j.ln() - mu) / j;
+        let ms = g.s * mu;
+        let p00 = ms * f00 + cc * f11;
+        let p01 = ms * f01 - cc * f10;
+        let p10 = ms * f10 - cc * f01;
+        let p11 = ms * f11 + cc * f00;
+        let gg = &g.g;
+        scatter(
+            f,
+            i,
+            [p00 * gg[0] + p01 * gg[1], p10 * gg[0] + p11 * gg[1]],
+            [p00 * gg[2] + p01 * gg[3], p10 * gg[2] + p11 * gg[3]],
+        );
+    }
+    min_j
+}
+
+/// Cohesive forces, nodal (Newton-Cotes) integration at the two node pairs; updates the
+/// history and returns the energy dissipated in this pass \[J\].
+///
+/// Nodal integration rather than 2-point Gauss: with Gauss points every node pair is
+/// coupled to its neighbour through the shape functions, which produces spurious traction
+/// oscillations along a stiff (penalty-like) cohesive interface before cracking (Schellekens
+/// and de Borst 1993); nodal integration decouples the node pairs (the cohesive stiffness
+/// matrix is diagonal in the node pairs) and makes the stable-step estimate a simple
+/// two-mass spring.
+fn cohesive_forces(
+    f: &mut [f64],
+    lo: usize,
+    coh: &mut [CohElem],
+    x: &[f64],
+    u: &[f64],
+    law: &Bilinear,
+) -> f64 {
+    let mut dissipated = 0.0;
+    for c in coh.iter_mut() {
+        if c.removed {
+            continue;
+        }
+        let (d, t, n) = cohesive_opening(c, x, u);
+        for k in 0..2 {
+            let tr = law.traction(d[k][0], d[k][1], c.dmax[k]);
+            if tr.delta_max > c.dmax[k] {
+                dissipated += c.w * (law.dissipated(tr.delta_max) - law.dissipated(c.dmax[k]));
+                c.dmax[k] = tr.delta_max;
+            }
+            let fx = c.w * (tr.normal * n[0] + tr.tangential * t[0]);
+            let fy = c.w * (tr.normal * n[1] + tr.tangential * t[1]);
+            let (m, p) = (c.dofs[k] as usize - lo, c.dofs[2 + k] as usize - lo);
+            f[p] += fx;
+            f[p + 1] += fy;
+            f[m] -= fx;
+            f[m + 1] -= fy;
+        }
+        if c.dmax[0] >= law.delta_f && c.dmax[1] >= law.delta_f {
+            c.removed = true;
+        }
+    }
+    dissipated
+}
+
+/// A stretch of dofs `[start, end)` whose internal force is the sum of the buffers of
+/// `parts[..np]` (in that order).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Segment {
+    pub start: usize,
+    pub end: usize,
+    pub parts: [u8; N_PARTS],
+    pub np: u8,
+}
+
+/// Split the dofs `0..n_dofs` into segments at every part boundary and at the node-chunk
+/// boundaries `chunk`, `2 chunk`, ...; returns the segments of each chunk.
+pub(crate) fn segments(parts: &[Part], n_dofs: usize, chunk: usize) -> Vec<Vec<Segment>> {
+    let mut cuts = vec![0, n_dofs];
+    for p in parts {
+        if !p.f.is_empty() {
+            cuts.push(p.lo);
+            cuts.push(p.lo + p.f.len());
+        }
+    }
+    let mut c = chunk;
+    while c < n_dofs {
+        cuts.push(c);
+        c += chunk;
+    }
+    cuts.sort_unstable();
+    cuts.dedup();
+    let n_chunks = n_dofs.div_ceil(chunk.max(1)).max(1);
+    let mut out = vec![Vec::new(); n_chunks];
+    for w in cuts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if a >= b {
+            continue;
+        }
+        let mut s = Segment {
+            start: a,
+            end: b,
+            parts: [0; N_PARTS],
+            np: 0,
+        };
+        for (k, p) in parts.iter().enumerate() {
+            if !p.f.is_empty() && p.lo <= a && b <= p.lo + p.f.len() {
+                s.parts[s.np as usize] = k as u8;
+                s.np += 1;
+            }
+        }
+        out[(a / chunk.max(1)).min(n_chunks - 1)].push(s);
+    }
+    out
+}
+
+/// Sum of the part buffers at dof `i` of a segment.
+#[inline(always)]
+pub(crate) fn f_at(parts: &[Part], s: &Segment, i: usize) -> f64 {
+    let mut f = 0.0;
+    for &k in &s.parts[..s.np as usize] {
+        let p = &parts[k as usize];
+        f += p.f[i - p.lo];
+    }
+    f
+}
+
+/// Predictor on a chunk of dofs: v <- v + dt/2 a (v_{n+1/2}); u <- u + dt v.
+pub(crate) fn predictor(u: &mut [f64], v: &mut [f64], a: &[f64], dt: f64) {
+    let hdt = 0.5 * dt;
+    for ((u, v), a) in u.iter_mut().zip(v.iter_mut()).zip(a) {
+        *v += hdt * a;
+        *u += dt * *v;
+    }
+}
+
+/// Corrector on the chunk of dofs starting at `c0`: a = -f_int / m - alpha v_{n+1/2},
+/// v <- v + dt/2 a. Returns (sum m v_{n+1}^2, sum m v_{n+1/2}^2) over the chunk.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn corrector(
+    c0: usize,
+    v: &mut [f64],
+    a: &mut [f64],
+    segs: &[Segment],
+    parts: &[Part],
+    mass: &[f64],
+    inv_mass: &[f64],
+    dt: f64,
+    alpha: f64,
+) -> (f64, f64) {
+    let mut c = Corr {
+        c0,
+        v,
+        a,
+        mass,
+        inv_mass,
+        hdt: 0.5 * dt,
+        alpha,
+        ke2: 0.0,
+        dp2: 0.0,
+    };
+    for s in segs {
+        match s.np {
+            0 => c.run(s, |_| 0.0),
+            1 => {
+                let p = &parts[s.parts[0] as usize];
+                let (f, lo) = (&p.f[..], p.lo);
+                c.run(s, |i| f[i - lo])
+            }
+            2 => {
+                let (p, q) = (&parts[s.parts[0] as usize], &parts[s.parts[1] as usize]);
+                let (f, g) = (&p.f[..], &q.f[..]);
+                c.run(s, |i| f[i - p.lo] + g[i - q.lo])
+            }
+            _ => c.run(s, |i| f_at(parts, s, i)),
+        }
+    }
+    (c.ke2, c.dp2)
+}
+
+struct Corr<'a> {
+    c0: usize,
+    v: &'a mut [f64],
+    a: &'a mut [f64],
+    mass: &'a [f64],
+    inv_mass: &'a [f64],
+    hdt: f64,
+    alpha: f64,
+    ke2: f64,
+    dp2: f64,
+}
+
+impl Corr<'_> {
+    #[inline(always)]
+    fn run(&mut self, s: &Segment, fv: impl Fn(usize) -> f64) {
+        let (mut ke2, mut dp2) = (0.0, 0.0);
+        for i in s.start..s.end {
+            let li = i - self.c0;
+            let n = i >> 1;
+            let vh = self.v[li];
+            let ai = -fv(i) * self.inv_mass[n] - self.alpha * vh;
+            let vn = vh + self.hdt * ai;
+            self.a[li] = ai;
+            self.v[li] = vn;
+            ke2 += self.mass[n] * vn * vn;
+            dp2 += self.mass[n] * vh * vh;
+        }
+        self.ke2 += ke2;
+        self.dp2 += dp2;
+    }
+}

@@ -1,0 +1,1247 @@
+//! Explicit dynamics of the cracked body: T3 elements (linear elastic or neo-Hookean),
+//! zero-thickness cohesive elements on the crack pairs, lumped mass, central differences.
+//!
+//! Plane strain with thickness t \[m\]; all forces are forces on the slab of thickness t
+//! \[N\], energies are energies of that slab \[J\].
+//!
+//! Time integration (velocity Verlet form of the central-difference method, Belytschko,
+//! Liu and Moran, Nonlinear Finite Elements, box 6.1), with mass-proportional damping
+//! C = alpha M:
+//!
+//! ```text
+//!   v_{n+1/2} = v_n + dt/2 a_n
+//!   u_{n+1}   = u_n + dt v_{n+1/2}            prescribed dofs: u = u_prog(t_{n+1})
+//!   a_{n+1}   = M^-1 (f_ext(t_{n+1}) - f_int(u_{n+1})) - alpha v_{n+1/2}
+//!   v_{n+1}   = v_{n+1/2} + dt/2 a_{n+1}       prescribed dofs: v = v_prog, a = a_prog
+//! ```
+//!
+//! The lumped mass of a triangle is rho A t / 3 on each node (row sum), rho multiplied by
+//! the case's mass scaling. Stable step: see [`StableStep`].
+//!
+//! Energies \[J\] ([`Energies`]): the external work W_ext is accumulated by the trapezoid
+//! rule, 1/2 (R_n + R_{n+1}) (u_{n+1} - u_n) at prescribed dofs (R = the support reaction,
+//! including the inertia of the prescribed node) plus 1/2 (f_n + f_{n+1}) (u_{n+1} - u_n)
+//! at traction dofs; the damping work by alpha v_{n+1/2}^T M v_{n+1/2} dt; the cohesive
+//! dissipation incrementally from the damage history (see [`crate::cohesive`]); strain,
+//! kinetic and stored cohesive energies are evaluated from the current state. The balance
+//! error is |W_ext + E_0 - (E_strain + E_kin + W_coh + E_coh + W_damp)| / max(W_ext + E_0,
+//! sum, tiny), E_0 the energy of the initial condition (see
+//! [`Solver::reset_energy_reference`]).
+//!
+//! Safety: every step checks the kinetic energy for NaN/Inf and against 10 x the largest
+//! energy supplied so far (a growing unstable mode), and every element pass checks J > 0.
+//! A failed solver refuses to step or to hand out its state.
+
+mod kernel;
+
+use rayon::prelude::*;
+
+use crate::case::{Case, Load, MaterialModel};
+use crate::cohesive::Bilinear;
+use crate::element::T3;
+use crate::error::{Error, Result};
+use crate::mesh::Mesh;
+use kernel::{CohElem, Kern, Part, Segment, TriGeo, N_PARTS};
+
+/// How the step was chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StableStep {
+    /// min over triangles of h_e / c_d, h_e = 2A / longest edge (the smallest altitude),
+    /// c_d = sqrt((lambda + 2 mu) / rho_scaled) \[s\].
+    pub dt_bulk: f64,
+    /// Triangle (mesh index) that sets `dt_bulk`.
+    pub bulk_element: usize,
+    /// min over cohesive node pairs of 2 / omega, omega^2 = k (1/m_minus + 1/m_plus),
+    /// k = max(1, contact_factor) K_0 w (w = tributary length x thickness) \[s\]; `None`
+    /// without cohesive elements.
+    pub dt_cohesive: Option<f64>,
+    /// Pair (mesh index) that sets `dt_cohesive`.
+    pub cohesive_pair: Option<usize>,
+    /// Critical estimate: dt_bulk, or 1 / sqrt(1/dt_bulk^2 + 1/dt_cohesive^2) (stiffnesses
+    /// add at a node shared by both) \[s\].
+    pub dt_critical: f64,
+    /// Safety factor of the case \[-\].
+    pub safety_factor: f64,
+    /// The step used, safety_factor x dt_critical \[s\].
+    pub dt: f64,
+}
+
+/// Energy counters that are accumulated over time (they carry across a remesh).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EnergyCounters {
+    /// External work W_ext \[J\].
+    pub external_work: f64,
+    /// Energy dissipated by cohesive elements W_coh \[J\].
+    pub cohesive_dissipated: f64,
+    /// Work of the mass-proportional damping W_damp \[J\].
+    pub damping_work: f64,
+    /// Energy of the initial condition E_0 (not supplied by W_ext) \[J\].
+    pub initial_energy: f64,
+}
+
+/// Energies of the current state \[J\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Energies {
+    pub external_work: f64,
+    /// Sum of W A t over triangles.
+    pub strain: f64,
+    /// 1/2 v^T M v.
+    pub kinetic: f64,
+    pub cohesive_dissipated: f64,
+    /// Recoverable energy stored in the cohesive elements (incl. contact penalty).
+    pub cohesive_elastic: f64,
+    pub damping_work: f64,
+    pub initial_energy: f64,
+    /// |W_ext + E_0 - (E_strain + E_kin + W_coh + E_coh + W_damp)| / max(...) \[-\].
+    pub balance_error: f64,
+}
+
+/// Everything the solver needs to resume (mesh-sized arrays in mesh order).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverState {
+    /// Time \[s\].
+    pub time: f64,
+    /// Steps taken so far (over all meshes, if the loop carries it).
+    pub step: u64,
+    /// Displacement, flat `[u_x0, u_y0, u_x1, ...]` \[m\].
+    pub u: Vec<f64>,
+    /// Velocity, flat \[m/s\].
+    pub v: Vec<f64>,
+    /// Per mesh pair: maximum effective separation reached at its node pairs
+    /// (m0,p0) and (m1,p1) \[m\]; 0 for free pairs.
+    pub cohesive_delta_max: Vec<[f64; 2]>,
+    pub counters: EnergyCounters,
+}
+
+/// Why [`Solver::run_until`] returned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunEnd {
+    /// The end time was reached.
+    EndTime,
+    /// The stop callback said so.
+    Stopped,
+}
+
+/// State of one cohesive element, for tests and the tip trigger.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CohesiveProbe {
+    /// Per node pair k: (normal, tangential) opening \[m\] in the current frame.
+    pub opening: [[f64; 2]; 2],
+    /// Per node pair: (normal, tangential) traction \[Pa\].
+    pub traction: [[f64; 2]; 2],
+    /// Per node pair: history delta_max \[m\].
+    pub delta_max: [f64; 2],
+    /// Per node pair: damage D \[-\].
+    pub damage: [f64; 2],
+    /// Failed and removed.
+    pub removed: bool,
+    /// Current unit normal (minus to plus face).
+    pub normal: [f64; 2],
+}
+
+/// Displacement programme of one prescribed dof.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Prog {
+    Fixed,
+    /// u = velocity x ramp_displacement(t, ramp_time).
+    Ramp {
+        velocity: f64,
+        ramp_time: f64,
+    },
+}
+
+impl Prog {
+    fn u(&self, t: f64) -> f64 {
+        match *self {
+            Prog::Fixed => 0.0,
+            Prog::Ramp {
+                velocity,
+                ramp_time,
+            } => velocity * crate::case::ramp_displacement(t, ramp_time),
+        }
+    }
+    fn v(&self, t: f64) -> f64 {
+        match *self {
+            Prog::Fixed => 0.0,
+            Prog::Ramp {
+                velocity,
+                ramp_time,
+            } => velocity * crate::case::ramp_velocity(t, ramp_time),
+        }
+    }
+    /// d/dt of `v`: velocity x pi/(2T) sin(pi t / T) during the ramp.
+    fn a(&self, t: f64) -> f64 {
+        match *self {
+            Prog::Fixed => 0.0,
+            Prog::Ramp {
+                velocity,
+                ramp_time,
+            } => {
+                if t > 0.0 && t < ramp_time {
+                    let w = std::f64::consts::PI / ramp_time;
+                    velocity * 0.5 * w * (w * t).sin()
+                } else {
+                    0.0
+                }
+            }
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Prescribed {
+    dof: usize,
+    prog: Prog,
+    /// Support reaction at the last step \[N\].
+    reaction: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct TractionDof {
+    dof: usize,
+    /// Nodal force at full load \[N\].
+    base: f64,
+    ramp_time: f64,
+    /// Force and displacement at the last step.
+    f_prev: f64,
+    u_prev: f64,
+}
+
+/// The explicit solver. See the module docs.
+pub struct Solver {
+    n_nodes: usize,
+    /// Reference coordinates, flat \[m\].
+    x: Vec<f64>,
+    u: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    /// Lumped nodal mass \[kg\] and its inverse.
+    mass: Vec<f64>,
+    inv_mass: Vec<f64>,
+    /// Triangles in solver order (sorted by lowest node).
+    conn: Vec<[u32; 3]>,
+    geo: Vec<TriGeo>,
+    /// Mesh triangle index -> solver position.
+    tri_pos: Vec<u32>,
+    parts: Vec<Part>,
+    /// Per node chunk, the segments of its dofs.
+    segs: Vec<Vec<Segment>>,
+    /// Dofs per node chunk (even).
+    chunk: usize,
+    /// Per mesh pair: (part, index in part) of its cohesive element.
+    coh_loc: Vec<Option<(u32, u32)>>,
+    kern: Kern,
+    law: Bilinear,
+    alpha: f64,
+    thickness: f64,
+    stable: StableStep,
+    time: f64,
+    step: u64,
+    prescribed: Vec<Prescribed>,
+    tractions: Vec<TractionDof>,
+    /// (group name, indices into `prescribed`) of each boundary piece with a Dirichlet load.
+    dirichlet_groups: Vec<(String, Vec<usize>)>,
+    counters: EnergyCounters,
+    kinetic: f64,
+    /// Largest W_ext + E_0 seen (the reference for the blow-up check) \[J\].
+    budget: f64,
+    /// Per node chunk: (sum m v^2, sum m v_half^2) of the last corrector.
+    partials: Vec<(f64, f64)>,
+    pool: Option<rayon::ThreadPool>,
+    threads: usize,
+    failed: Option<String>,
+}
+
+fn setup_err(case: &Case, field: String, message: String) -> Error {
+    Error::CaseValue {
+        path: case.source.clone(),
+        field,
+        message,
+    }
+}
+
+impl Solver {
+    /// Build the solver at rest (u = v = 0, t = 0) on `mesh` for `case`: element data,
+    /// lumped mass, prescribed dofs from the mesh groups named by the loads, stable step.
+    pub fn new(mesh: &Mesh, case: &Case) -> Result<Solver> {
+        let n = mesh.nodes.len();
+        let nd = 2 * n;
+        if n == 0 || mesh.triangles.is_empty() {
+            return Err(Error::MeshCheck(format!(
+                "solver: the mesh has {n} nodes and {} triangles; expected at least one triangle",
+                mesh.triangles.len()
+            )));
+        }
+        if n > (u32::MAX / 2) as usize {
+            return Err(Error::MeshCheck(format!(
+                "solver: {n} nodes exceed the 2^31 dof limit"
+            )));
+        }
+        let mat = &case.material;
+        let rho = mat.density * case.solver.mass_scaling;
+        let (lambda, mu) = (mat.lambda(), mat.mu());
+        let c_d = ((lambda + 2.0 * mu) / rho).sqrt();
+        let t = case.thickness;
+        let x: Vec<f64> = mesh.nodes.iter().flat_map(|p| [p[0], p[1]]).collect();
+        // --- triangles: sort by lowest node for locality of the node-range partition
+        let mut order: Vec<u32> = (0..mesh.triangles.len() as u32).collect();
+        order.sort_by_key(|&e| {
+            let c = mesh.triangles[e as usize];
+            (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))
+        });
+        let mut tri_pos = vec![0u32; order.len()];
+        let mut conn = Vec::with_capacity(order.len());
+        let mut geo = Vec::with_capacity(order.len());
+        let mut mass = vec![0.0; n];
+        let (mut dt_bulk, mut bulk_element) = (f64::INFINITY, 0);
+        for (k, &e) in order.iter().enumerate() {
+            let c = mesh.triangles[e as usize];
+            if let Some(&bad) = c.iter().find(|&&i| i as usize >= n) {
+                return Err(Error::MeshCheck(format!(
+                    "solver: triangle {e} refers to node {bad}, the mesh has {n} nodes"
+                )));
+            }
+            let xe = c.map(|i| mesh.nodes[i as usize]);
+            let t3 = T3::new(xe);
+            if !(t3.area > 0.0) {
+                return Err(Error::MeshCheck(format!(
+                    "solver: triangle {e} (nodes {c:?}) has signed area {:e} m^2; expected a counter-clockwise triangle with positive area",
+                    t3.area
+                )));
+            }
+            let s = (t3.area * t).sqrt();
+            geo.push(TriGeo {
+                g: [
+                    s * t3.grad[1][0],
+                    s * t3.grad[1][1],
+                    s * t3.grad[2][0],
+                    s * t3.grad[2][1],
+                ],
+                s,
+                inv_s: 1.0 / s,
+            });
+            conn.push(c);
+            tri_pos[e as usize] = k as u32;
+            for &i in &c {
+                mass[i as usize] += rho * t3.area * t / 3.0;
+            }
+            let dte = T3::characteristic_length(xe) / c_d;
+            if dte < dt_bulk {
+                dt_bulk = dte;
+                bulk_element = e as usize;
+            }
+        }
+        let inv_mass: Vec<f64> = mass
+            .iter()
+            .map(|&m| if m > 0.0 { 1.0 / m } else { 0.0 })
+            .collect();
+        // --- parts: equal triangle counts, node range of each
+        let ne = conn.len();
+        let mut parts: Vec<Part> = (0..N_PARTS)
+            .map(|k| Part {
+                tri: (k * ne / N_PARTS)..((k + 1) * ne / N_PARTS),
+                coh: Vec::new(),
+                lo: 0,
+                f: Vec::new(),
+                min_j: f64::INFINITY,
+                dissipated: 0.0,
+            })
+            .collect();
+        let mut range: Vec<(usize, usize)> = parts
+            .iter()
+            .map(|p| {
+                conn[p.tri.clone()]
+                    .iter()
+                    .flatten()
+                    .fold((usize::MAX, 0usize), |(lo, hi), &i| {
+                        (lo.min(i as usize), hi.max(i as usize + 1))
+                    })
+            })
+            .collect();
+        // --- cohesive elements
+        let law = Bilinear::new(&case.cohesive);
+        let k_pen = law.k0 * case.cohesive.contact_factor.max(1.0);
+        let mut coh_loc = vec![None; mesh.pairs.len()];
+        let (mut dt_coh, mut coh_pair) = (f64::INFINITY, None);
+        for (ip, pr) in mesh.pairs.iter().enumerate() {
+            if !pr.cohesive {
+                continue;
+            }
+            if let Some(&bad) = pr.nodes.iter().find(|&&i| i as usize >= n) {
+                return Err(Error::MeshCheck(format!(
+                    "solver: crack pair {ip} refers to node {bad}, the mesh has {n} nodes"
+                )));
+            }
+            let [m0, m1, _, _] = pr.nodes.map(|i| mesh.nodes[i as usize]);
+            let l = ((m1[0] - m0[0]).powi(2) + (m1[1] - m0[1]).powi(2)).sqrt();
+            if !(l > 0.0) {
+                return Err(Error::MeshCheck(format!(
+                    "solver: crack pair {ip} (nodes {:?}) has zero length",
+                    pr.nodes
+                )));
+            }
+            let w = 0.5 * l * t;
+            for k in 0..2 {
+                let (mm, mp) = (mass[pr.nodes[k] as usize], mass[pr.nodes[2 + k] as usize]);
+                if mm > 0.0 && mp > 0.0 {
+                    let omega = (k_pen * w * (1.0 / mm + 1.0 / mp)).sqrt();
+                    if 2.0 / omega < dt_coh {
+                        dt_coh = 2.0 / omega;
+                        coh_pair = Some(ip);
+                    }
+                }
+            }
+            let lo = pr.nodes.iter().map(|&i| i as usize).min().unwrap_or(0);
+            let kp = range
+                .iter()
+                .position(|&(a, b)| a <= lo && lo < b)
+                .unwrap_or(N_PARTS - 1);
+            for &i in &pr.nodes {
+                range[kp].0 = range[kp].0.min(i as usize);
+                range[kp].1 = range[kp].1.max(i as usize + 1);
+            }
+            coh_loc[ip] = Some((kp as u32, parts[kp].coh.len() as u32));
+            parts[kp].coh.push(CohElem {
+                dofs: pr.nodes.map(|i| 2 * i),
+                w,
+                t_ref: [(m1[0] - m0[0]) / l, (m1[1] - m0[1]) / l],
+                dmax: [0.0; 2],
+                pair: ip as u32,
+                removed: false,
+            });
+        }
+        for (p, &(lo, hi)) in parts.iter_mut().zip(&range) {
+            if lo < hi {
+                p.lo = 2 * lo;
+                p.f = vec![0.0; 2 * (hi - lo)];
+            }
+        }
+        let chunk = 2 * n.div_ceil(N_PARTS).max(1);
+        let segs = kernel::segments(&parts, nd, chunk);
+        let n_chunks = segs.len();
+        // --- stable step
+        let dt_critical = match coh_pair {
+            Some(_) => 1.0 / (1.0 / (dt_bulk * dt_bulk) + 1.0 / (dt_coh * dt_coh)).sqrt(),
+            None => dt_bulk,
+        };
+        let stable = StableStep {
+            dt_bulk,
+            bulk_element,
+            dt_cohesive: coh_pair.map(|_| dt_coh),
+            cohesive_pair: coh_pair,
+            dt_critical,
+            safety_factor: case.solver.safety_factor,
+            dt: case.solver.safety_factor * dt_critical,
+        };
+        // --- loads
+        let mut prog: Vec<Option<Prog>> = vec![None; nd];
+        let mut by_dof: Vec<Option<usize>> = vec![None; nd];
+        let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+        let mut tractions = Vec::new();
+        for (il, load) in case.loads.iter().enumerate() {
+            let name = load.boundary();
+            let g = mesh.group(name).ok_or_else(|| {
+                let known: Vec<&str> = mesh.groups.iter().map(|g| g.name.as_str()).collect();
+                Error::MeshCheck(format!(
+                    "solver: loads[{il}] acts on boundary `{name}`, but the mesh has no group of that name (groups: {})",
+                    known.join(", ")
+                ))
+            })?;
+            let comps: Vec<(usize, Prog)> = match load {
+                Load::Fixed { components, .. } => components
+                    .iter()
+                    .map(|c| (c.index(), Prog::Fixed))
+                    .collect(),
+                Load::Displacement {
+                    component,
+                    velocity,
+                    ramp_time,
+                    ..
+                } => vec![(
+                    component.index(),
+                    Prog::Ramp {
+                        velocity: *velocity,
+                        ramp_time: *ramp_time,
+                    },
+                )],
+                Load::Traction {
+                    traction,
+                    ramp_time,
+                    ..
+                } => {
+                    for e in &g.edges {
+                        let (a, b) = (e[0] as usize, e[1] as usize);
+                        if a >= n || b >= n {
+                            return Err(Error::MeshCheck(format!(
+                                "solver: boundary group `{name}` has edge {e:?} outside the {n} nodes"
+                            )));
+                        }
+                        let l = ((x[2 * b] - x[2 * a]).powi(2)
+                            + (x[2 * b + 1] - x[2 * a + 1]).powi(2))
+                        .sqrt();
+                        for node in [a, b] {
+                            for c in 0..2 {
+                                tractions.push(TractionDof {
+                                    dof: 2 * node + c,
+                                    base: traction[c] * 0.5 * l * t,
+                                    ramp_time: *ramp_time,
+                                    f_prev: 0.0,
+                                    u_prev: 0.0,
+                                });
+                            }
+                        }
+                    }
+                    continue;
+                }
+            };
+            let gi = match groups.iter().position(|(g, _)| g == name) {
+                Some(i) => i,
+                None => {
+                    groups.push((name.to_string(), Vec::new()));
+                    groups.len() - 1
+                }
+            };
+            for &node in &g.nodes {
+                if node as usize >= n {
+                    return Err(Error::MeshCheck(format!(
+                        "solver: boundary group `{name}` lists node {node}, the mesh has {n} nodes"
+                    )));
+                }
+                for &(c, p) in &comps {
+                    let d = 2 * node as usize + c;
+                    prog[d] = match (prog[d], p) {
+                        (None, p) => Some(p),
+                        (Some(Prog::Fixed), _) | (_, Prog::Fixed) => Some(Prog::Fixed),
+                        (Some(q), p) if q == p => Some(p),
+                        (Some(_), _) => {
+                            return Err(setup_err(
+                                case,
+                                format!("loads[{il}]"),
+                                format!(
+                                    "node {node} component {c} of boundary `{name}` already has a different prescribed displacement; two displacement programmes on one dof conflict"
+                                ),
+                            ))
+                        }
+                    };
+                    groups[gi].1.push(d);
+                }
+            }
+        }
+        let mut prescribed = Vec::new();
+        for (d, p) in prog.iter().enumerate() {
+            if let Some(p) = p {
+                by_dof[d] = Some(prescribed.len());
+                prescribed.push(Prescribed {
+                    dof: d,
+                    prog: *p,
+                    reaction: 0.0,
+                });
+            }
+        }
+        let dirichlet_groups = groups
+            .into_iter()
+            .map(|(name, dofs)| {
+                let mut idx: Vec<usize> = dofs.iter().filter_map(|&d| by_dof[d]).collect();
+                idx.sort_unstable();
+                idx.dedup();
+                (name, idx)
+            })
+            .collect();
+        let mut s = Solver {
+            n_nodes: n,
+            x,
+            u: vec![0.0; nd],
+            v: vec![0.0; nd],
+            a: vec![0.0; nd],
+            mass,
+            inv_mass,
+            conn,
+            geo,
+            tri_pos,
+            parts,
+            segs,
+            chunk,
+            coh_loc,
+            kern: Kern {
+                lambda,
+                mu,
+                neo_hookean: mat.model == MaterialModel::NeoHookean,
+            },
+            law,
+            alpha: case.solver.damping,
+            thickness: t,
+            stable,
+            time: 0.0,
+            step: 0,
+            prescribed,
+            tractions,
+            dirichlet_groups,
+            counters: EnergyCounters::default(),
+            kinetic: 0.0,
+            budget: 0.0,
+            partials: vec![(0.0, 0.0); n_chunks],
+            pool: None,
+            threads: 1,
+            failed: None,
+        };
+        s.set_threads(case.solver.threads)?;
+        s.refresh()?;
+        Ok(s)
+    }
+
+    /// Use `threads` threads for the step (a persistent rayon pool for more than one).
+    /// Results do not depend on it (fixed partition, fixed summation order).
+    pub fn set_threads(&mut self, threads: usize) -> Result<()> {
+        let threads = threads.max(1);
+        if threads == self.threads && (threads == 1) == self.pool.is_none() {
+            return Ok(());
+        }
+        self.pool = if threads > 1 {
+            Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .map_err(|e| Error::Solver {
+                        step: self.step,
+                        time: self.time,
+                        element: None,
+                        message: format!("cannot start a pool of {threads} threads: {e}"),
+                        hint: "lower solver.threads".into(),
+                    })?,
+            )
+        } else {
+            None
+        };
+        self.threads = threads;
+        Ok(())
+    }
+
+    /// Resume from a (mapped) state: lengths must match this mesh. Prescribed dofs are
+    /// reset to their programme at `s.time`; forces and accelerations are recomputed.
+    pub fn set_state(&mut self, s: &SolverState) -> Result<()> {
+        let nd = 2 * self.n_nodes;
+        let np = self.coh_loc.len();
+        for (what, len, want) in [
+            ("u", s.u.len(), nd),
+            ("v", s.v.len(), nd),
+            ("cohesive_delta_max", s.cohesive_delta_max.len(), np),
+        ] {
+            if len != want {
+                return Err(Error::Mapping(format!(
+                    "solver state: `{what}` has {len} entries, the mesh needs {want}"
+                )));
+            }
+        }
+        if let Some(i) = s.u.iter().chain(&s.v).position(|x| !x.is_finite()) {
+            return Err(Error::Mapping(format!(
+                "solver state: entry {i} of u/v is not finite; refusing to resume from it"
+            )));
+        }
+        if !s.time.is_finite() {
+            return Err(Error::Mapping(format!(
+                "solver state: time {} is not finite",
+                s.time
+            )));
+        }
+        self.u.copy_from_slice(&s.u);
+        self.v.copy_from_slice(&s.v);
+        self.time = s.time;
+        self.step = s.step;
+        self.counters = s.counters;
+        let df = self.law.delta_f;
+        for (ip, loc) in self.coh_loc.iter().enumerate() {
+            if let Some((kp, i)) = loc {
+                let c = &mut self.parts[*kp as usize].coh[*i as usize];
+                let d = s.cohesive_delta_max[ip];
+                c.dmax = [d[0].max(0.0), d[1].max(0.0)];
+                c.removed = c.dmax[0] >= df && c.dmax[1] >= df;
+            }
+        }
+        self.failed = None;
+        self.refresh()
+    }
+
+    /// Recompute forces, accelerations, reactions and kinetic energy at the current u, v, t.
+    fn refresh(&mut self) -> Result<()> {
+        let t = self.time;
+        for p in &self.prescribed {
+            self.u[p.dof] = p.prog.u(t);
+            self.v[p.dof] = p.prog.v(t);
+        }
+        let saved: Vec<[f64; 2]> = self
+            .parts
+            .iter()
+            .flat_map(|p| p.coh.iter().map(|c| c.dmax))
+            .collect();
+        let counters = self.counters;
+        self.forces(false)?;
+        self.counters = counters;
+        // the refresh evaluates forces but must not advance the history
+        let mut it = saved.into_iter();
+        for p in self.parts.iter_mut() {
+            for c in p.coh.iter_mut() {
+                if let Some(d) = it.next() {
+                    c.dmax = d;
+                }
+            }
+        }
+        let f = self.internal_force();
+        for (i, ai) in self.a.iter_mut().enumerate() {
+            *ai = -f[i] * self.inv_mass[i / 2] - self.alpha * self.v[i];
+        }
+        for tr in self.tractions.iter_mut() {
+            tr.f_prev = tr.base * crate::case::ramp_factor(t, tr.ramp_time);
+            tr.u_prev = self.u[tr.dof];
+            self.a[tr.dof] += tr.f_prev * self.inv_mass[tr.dof / 2];
+        }
+        for p in self.prescribed.iter_mut() {
+            let m = self.mass[p.dof / 2];
+            let ap = p.prog.a(t);
+            p.reaction = m * (ap - self.a[p.dof]);
+            self.a[p.dof] = ap;
+        }
+        self.kinetic = 0.5
+            * self
+                .v
+                .iter()
+                .enumerate()
+                .map(|(i, v)| self.mass[i / 2] * v * v)
+                .sum::<f64>();
+        self.budget = (self.counters.external_work + self.counters.initial_energy).max(0.0);
+        Ok(())
+    }
+
+    /// Declare the present state the initial condition of an energy balance: zero the
+    /// counters and set E_0 = strain + kinetic + stored cohesive energy now.
+    pub fn reset_energy_reference(&mut self) {
+        self.counters = EnergyCounters::default();
+        let e = self.energies();
+        self.counters.initial_energy = e.strain + e.kinetic + e.cohesive_elastic;
+        self.budget = self.counters.initial_energy;
+    }
+
+    /// Element pass: internal forces of all parts at the current u. Checks J > 0.
+    fn forces(&mut self, parallel: bool) -> Result<()> {
+        let (conn, geo, x, u, k, law) = (
+            &self.conn[..],
+            &self.geo[..],
+            &self.x[..],
+            &self.u[..],
+            &self.kern,
+            &self.law,
+        );
+        if parallel {
+            self.parts
+                .par_iter_mut()
+                .for_each(|p| p.forces(conn, geo, x, u, k, law));
+        } else {
+            for p in self.parts.iter_mut() {
+                p.forces(conn, geo, x, u, k, law);
+            }
+        }
+        let mut min_j = f64::INFINITY;
+        for p in &self.parts {
+            min_j = min_j.min(p.min_j);
+            self.counters.cohesive_dissipated += p.dissipated;
+        }
+        if !(min_j > 0.0) {
+            return Err(self.fail_inverted());
+        }
+        Ok(())
+    }
+
+    /// Slow path: find the inverted element and build the error.
+    fn fail_inverted(&mut self) -> Error {
+        let mut bad = None;
+        for (e, &k) in self.tri_pos.iter().enumerate() {
+            let j = self.jacobian(k as usize);
+            if !(j > 0.0) {
+                bad = Some((e, j));
+                break;
+            }
+        }
+        let (element, message) = match bad {
+            Some((e, j)) => (
+                Some(e),
+                format!("inverted element: J = det F = {j:.3e} <= 0"),
+            ),
+            None => (
+                None,
+                "non-finite displacement in the element pass".to_string(),
+            ),
+        };
+        let msg = format!("{message} (dt = {:.3e} s)", self.stable.dt);
+        self.failed = Some(msg.clone());
+        Error::Solver {
+            step: self.step,
+            time: self.time,
+            element,
+            message: msg,
+            hint: "lower solver.safety_factor or the loading rate (a longer ramp_time, a lower velocity), or refine the mesh where elements invert".into(),
+        }
+    }
+
+    fn jacobian(&self, k: usize) -> f64 {
+        let h = self.grad_u(k);
+        (1.0 + h[0]) * (1.0 + h[3]) - h[1] * h[2]
+    }
+
+    /// Displacement gradient H (row-major) of the triangle at solver position k.
+    fn grad_u(&self, k: usize) -> [f64; 4] {
+        let c = self.conn[k];
+        let g = &self.geo[k];
+        let (i0, i1, i2) = (2 * c[0] as usize, 2 * c[1] as usize, 2 * c[2] as usize);
+        let u = &self.u;
+        let (d1x, d1y) = (u[i1] - u[i0], u[i1 + 1] - u[i0 + 1]);
+        let (d2x, d2y) = (u[i2] - u[i0], u[i2 + 1] - u[i0 + 1]);
+        let r = g.inv_s;
+        [
+            r * (d1x * g.g[0] + d2x * g.g[2]),
+            r * (d1x * g.g[1] + d2x * g.g[3]),
+            r * (d1y * g.g[0] + d2y * g.g[2]),
+            r * (d1y * g.g[1] + d2y * g.g[3]),
+        ]
+    }
+
+    /// One central-difference step of size [`Solver::dt`].
+    pub fn step(&mut self) -> Result<()> {
+        if let Some(m) = &self.failed {
+            return Err(Error::Solver {
+                step: self.step,
+                time: self.time,
+                element: None,
+                message: format!("the solver failed earlier ({m})"),
+                hint: "resume from a valid state with set_state".into(),
+            });
+        }
+        match self.pool.take() {
+            Some(pool) => {
+                let r = pool.install(|| self.step_inner(true));
+                self.pool = Some(pool);
+                r
+            }
+            None => self.step_inner(false),
+        }
+    }
+
+    fn step_inner(&mut self, par: bool) -> Result<()> {
+        let dt = self.stable.dt;
+        let (t0, t1) = (self.time, self.time + dt);
+        let cs = self.chunk;
+        // predictor
+        if par {
+            self.u
+                .par_chunks_mut(cs)
+                .zip(self.v.par_chunks_mut(cs))
+                .zip(self.a.par_chunks(cs))
+                .for_each(|((u, v), a)| kernel::predictor(u, v, a, dt));
+        } else {
+            kernel::predictor(&mut self.u, &mut self.v, &self.a, dt);
+        }
+        for p in &self.prescribed {
+            self.u[p.dof] = p.prog.u(t1);
+        }
+        self.time = t1;
+        self.step += 1;
+        self.forces(par)?;
+        // corrector
+        let (parts, segs, mass, inv_mass, alpha) = (
+            &self.parts[..],
+            &self.segs[..],
+            &self.mass[..],
+            &self.inv_mass[..],
+            self.alpha,
+        );
+        if par {
+            self.v
+                .par_chunks_mut(cs)
+                .zip(self.a.par_chunks_mut(cs))
+                .zip(self.partials.par_iter_mut())
+                .enumerate()
+                .for_each(|(k, ((v, a), out))| {
+                    *out =
+                        kernel::corrector(k * cs, v, a, &segs[k], parts, mass, inv_mass, dt, alpha)
+                });
+        } else {
+            for (k, ((v, a), out)) in self
+                .v
+                .chunks_mut(cs)
+                .zip(self.a.chunks_mut(cs))
+                .zip(self.partials.iter_mut())
+                .enumerate()
+            {
+                *out = kernel::corrector(k * cs, v, a, &segs[k], parts, mass, inv_mass, dt, alpha);
+            }
+        }
+        let (mut ke2, mut dp2) = (0.0, 0.0);
+        for &(k, d) in &self.partials {
+            ke2 += k;
+            dp2 += d;
+        }
+        let hdt = 0.5 * dt;
+        // tractions (f_ext), then prescribed dofs
+        for tr in self.tractions.iter_mut() {
+            let d = tr.dof;
+            let m = self.mass[d / 2];
+            let f1 = tr.base * crate::case::ramp_factor(t1, tr.ramp_time);
+            let v_old = self.v[d];
+            self.a[d] += f1 * self.inv_mass[d / 2];
+            self.v[d] += hdt * f1 * self.inv_mass[d / 2];
+            ke2 += m * (self.v[d] * self.v[d] - v_old * v_old);
+            self.counters.external_work += 0.5 * (tr.f_prev + f1) * (self.u[d] - tr.u_prev);
+            tr.f_prev = f1;
+            tr.u_prev = self.u[d];
+        }
+        for p in self.prescribed.iter_mut() {
+            let d = p.dof;
+            let m = self.mass[d / 2];
+            let (ap, vp) = (p.prog.a(t1), p.prog.v(t1));
+            let r1 = m * (ap - self.a[d]);
+            let v_old = self.v[d];
+            self.a[d] = ap;
+            self.v[d] = vp;
+            ke2 += m * (vp * vp - v_old * v_old);
+            if p.prog != Prog::Fixed {
+                self.counters.external_work +=
+                    0.5 * (p.reaction + r1) * (p.prog.u(t1) - p.prog.u(t0));
+            }
+            p.reaction = r1;
+        }
+        self.counters.damping_work += self.alpha * dp2 * dt;
+        self.kinetic = 0.5 * ke2;
+        // safety
+        let supplied = self.counters.external_work + self.counters.initial_energy;
+        self.budget = self.budget.max(supplied);
+        if !self.kinetic.is_finite() {
+            return Err(self.fail_nonfinite());
+        }
+        if self.step > 2 && self.kinetic > 10.0 * self.budget && self.kinetic > 0.0 {
+            let msg = format!(
+                "energy blow-up: kinetic energy {:.3e} J exceeds 10 x the energy supplied so far ({:.3e} J); the explicit step dt = {:.3e} s (safety factor {} x critical estimate {:.3e} s) is unstable",
+                self.kinetic, self.budget, dt, self.stable.safety_factor, self.stable.dt_critical
+            );
+            self.failed = Some(msg.clone());
+            return Err(Error::Solver {
+                step: self.step,
+                time: self.time,
+                element: None,
+                message: msg,
+                hint: "lower solver.safety_factor (at most 1; default 0.7), or stiffen less: raise cohesive.elastic_fraction or lower cohesive.contact_factor".into(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Slow path: a non-finite kinetic energy; find the first bad node and an element on it.
+    fn fail_nonfinite(&mut self) -> Error {
+        let bad = (0..self.n_nodes).find(|&i| {
+            !(self.u[2 * i].is_finite()
+                && self.u[2 * i + 1].is_finite()
+                && self.v[2 * i].is_finite()
+                && self.v[2 * i + 1].is_finite())
+        });
+        let element = bad.and_then(|i| {
+            let k = self.conn.iter().position(|c| c.contains(&(i as u32)))?;
+            self.tri_pos.iter().position(|&p| p as usize == k)
+        });
+        let msg = format!(
+            "NaN or Inf in the velocity{} (dt = {:.3e} s, safety factor {})",
+            bad.map(|i| format!(" at node {i}")).unwrap_or_default(),
+            self.stable.dt,
+            self.stable.safety_factor
+        );
+        self.failed = Some(msg.clone());
+        Error::Solver {
+            step: self.step,
+            time: self.time,
+            element,
+            message: msg,
+            hint: "lower solver.safety_factor or the loading rate; check the material constants"
+                .into(),
+        }
+    }
+
+    /// Step until `time >= t_end` (the last step may pass it by less than dt), calling
+    /// `stop` every `check_every` steps (and returning [`RunEnd::Stopped`] if it says so).
+    pub fn run_until(
+        &mut self,
+        t_end: f64,
+        check_every: u64,
+        stop: &mut dyn FnMut(&Solver) -> bool,
+    ) -> Result<RunEnd> {
+        let every = check_every.max(1);
+        let eps = 1e-9 * self.stable.dt;
+        while self.time < t_end - eps {
+            self.step()?;
+            if self.step % every == 0 && stop(self) {
+                return Ok(RunEnd::Stopped);
+            }
+        }
+        Ok(RunEnd::EndTime)
+    }
+
+    /// The resumable state. Refused after a failure (never hand out a NaN state).
+    pub fn state(&self) -> Result<SolverState> {
+        if let Some(m) = &self.failed {
+            return Err(Error::Solver {
+                step: self.step,
+                time: self.time,
+                element: None,
+                message: format!("no valid state to hand out: {m}"),
+                hint: "resume from the last state saved before the failure".into(),
+            });
+        }
+        let mut hist = vec![[0.0; 2]; self.coh_loc.len()];
+        for p in &self.parts {
+            for c in &p.coh {
+                hist[c.pair as usize] = c.dmax;
+            }
+        }
+        Ok(SolverState {
+            time: self.time,
+            step: self.step,
+            u: self.u.clone(),
+            v: self.v.clone(),
+            cohesive_delta_max: hist,
+            counters: self.counters,
+        })
+    }
+
+    /// The step size \[s\].
+    pub fn dt(&self) -> f64 {
+        self.stable.dt
+    }
+    /// How the step size was set.
+    pub fn stable_step(&self) -> &StableStep {
+        &self.stable
+    }
+    /// Time \[s\].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.step
+    }
+    /// Displacement, flat \[m\].
+    pub fn displacement(&self) -> &[f64] {
+        &self.u
+    }
+    /// Velocity, flat \[m/s\].
+    pub fn velocity(&self) -> &[f64] {
+        &self.v
+    }
+    /// Lumped mass per node \[kg\].
+    pub fn nodal_mass(&self) -> &[f64] {
+        &self.mass
+    }
+    /// Threads used by the step.
+    pub fn threads(&self) -> usize {
+        self.threads
+    }
+    /// Accumulated energy counters.
+    pub fn counters(&self) -> EnergyCounters {
+        self.counters
+    }
+
+    /// Internal force f_int at the last evaluated state, flat \[N\] (allocates; not for
+    /// the hot loop).
+    pub fn internal_force(&self) -> Vec<f64> {
+        let mut f = vec![0.0; 2 * self.n_nodes];
+        for segs in &self.segs {
+            for s in segs {
+                for (i, fi) in f.iter_mut().enumerate().take(s.end).skip(s.start) {
+                    *fi = kernel::f_at(&self.parts, s, i);
+                }
+            }
+        }
+        f
+    }
+
+    /// Energies now. Evaluates strain and stored cohesive energy (one pass over the
+    /// elements): call it at output steps, not every step.
+    pub fn energies(&self) -> Energies {
+        let strain: f64 = (0..self.conn.len())
+            .map(|k| self.sed_at(k) * self.geo[k].s * self.geo[k].s)
+            .sum();
+        let mut cohesive_elastic = 0.0;
+        for p in &self.parts {
+            for c in &p.coh {
+                if c.removed {
+                    continue;
+                }
+                let (d, _, _) = kernel::cohesive_opening(c, &self.x, &self.u);
+                for k in 0..2 {
+                    cohesive_elastic += c.w * self.law.stored(d[k][0], d[k][1], c.dmax[k]);
+                }
+            }
+        }
+        let c = self.counters;
+        let supplied = c.external_work + c.initial_energy;
+        let held =
+            strain + self.kinetic + c.cohesive_dissipated + cohesive_elastic + c.damping_work;
+        let scale = supplied.abs().max(held.abs()).max(f64::MIN_POSITIVE);
+        Energies {
+            external_work: c.external_work,
+            strain,
+            kinetic: self.kinetic,
+            cohesive_dissipated: c.cohesive_dissipated,
+            cohesive_elastic,
+            damping_work: c.damping_work,
+            initial_energy: c.initial_energy,
+            balance_error: (supplied - held).abs() / scale,
+        }
+    }
+
+    /// Support reaction \[N\] on each boundary piece that has a fixed or prescribed
+    /// displacement: the sum over its prescribed dofs of the force the support exerts on
+    /// the body (including the inertia of the prescribed nodes). A dof shared by two
+    /// pieces counts in both.
+    pub fn reactions(&self) -> Vec<(String, [f64; 2])> {
+        self.dirichlet_groups
+            .iter()
+            .map(|(name, idx)| {
+                let mut r = [0.0; 2];
+                for &i in idx {
+                    let p = &self.prescribed[i];
+                    r[p.dof % 2] += p.reaction;
+                }
+                (name.clone(), r)
+            })
+            .collect()
+    }
+
+    /// Deformation gradient F (row-major) of mesh triangle `e` (NaNs if out of range).
+    pub fn element_deformation_gradient(&self, e: usize) -> [[f64; 2]; 2] {
+        match self.tri_pos.get(e) {
+            Some(&k) => {
+                let h = self.grad_u(k as usize);
+                [[1.0 + h[0], h[1]], [h[2], 1.0 + h[3]]]
+            }
+            None => [[f64::NAN; 2]; 2],
+        }
+    }
+
+    /// In-plane stress `[s_xx, s_yy, s_xy]` \[Pa\] of mesh triangle `e`: small-strain stress
+    /// for linear elasticity, Cauchy stress (current configuration) for neo-Hookean. NaNs
+    /// for an index out of range or an inverted element.
+    pub fn element_stress(&self, e: usize) -> [f64; 3] {
+        let Some(&k) = self.tri_pos.get(e) else {
+            return [f64::NAN; 3];
+        };
+        let h = self.grad_u(k as usize);
+        let Kern { lambda, mu, .. } = self.kern;
+        if self.kern.neo_hookean {
+            crate::material::neo_hookean_cauchy(
+                lambda,
+                mu,
+                [[1.0 + h[0], h[1]], [h[2], 1.0 + h[3]]],
+            )
+            .unwrap_or([f64::NAN; 3])
+        } else {
+            crate::material::linear_stress(lambda, mu, [h[0], h[3], h[1] + h[2]])
+        }
+    }
+
+    /// Stored energy density W \[J/m^3\] per reference volume of mesh triangle `e` (NaN out of
+    /// range or inverted).
+    pub fn element_sed(&self, e: usize) -> f64 {
+        match self.tri_pos.get(e) {
+            Some(&k) => self.sed_at(k as usize),
+            None => f64::NAN,
+        }
+    }
+
+    fn sed_at(&self, k: usize) -> f64 {
+        let h = self.grad_u(k);
+        let Kern { lambda, mu, .. } = self.kern;
+        if self.kern.neo_hookean {
+            crate::material::neo_hookean_sed(lambda, mu, [[1.0 + h[0], h[1]], [h[2], 1.0 + h[3]]])
+                .unwrap_or(f64::NAN)
+        } else {
+            crate::material::linear_sed(lambda, mu, [h[0], h[3], h[1] + h[2]])
+        }
+    }
+
+    /// Damage per mesh pair (max over its two node pairs; 1 = failed and removed, 0 for
+    /// free pairs).
+    pub fn cohesive_damage(&self) -> Vec<f64> {
+        let mut d = vec![0.0; self.coh_loc.len()];
+        for p in &self.parts {
+            for c in &p.coh {
+                d[c.pair as usize] = if c.removed {
+                    1.0
+                } else {
+                    self.law.damage(c.dmax[0].max(c.dmax[1]))
+                };
+            }
+        }
+        d
+    }
+
+    /// Opening, traction and history of the cohesive element on mesh pair `pair`
+    /// (`None` for a free pair or an index out of range).
+    pub fn cohesive_probe(&self, pair: usize) -> Option<CohesiveProbe> {
+        let (kp, i) = (*self.coh_loc.get(pair)?)?;
+        let c = &self.parts[kp as usize].coh[i as usize];
+        let (d, _, n) = kernel::cohesive_opening(c, &self.x, &self.u);
+        let mut traction = [[0.0; 2]; 2];
+        let mut damage = [1.0; 2];
+        if !c.removed {
+            for k in 0..2 {
+                let t = self.law.traction(d[k][0], d[k][1], c.dmax[k]);
+                traction[k] = [t.normal, t.tangential];
+                damage[k] = self.law.damage(c.dmax[k]);
+            }
+        }
+        Some(CohesiveProbe {
+            opening: d,
+            traction,
+            delta_max: c.dmax,
+            damage,
+            removed: c.removed,
+            normal: n,
+        })
+    }
+
+    /// Bytes held by the solver state (all arrays, capacity).
+    pub fn memory_bytes(&self) -> usize {
+        use std::mem::size_of;
+        let f = size_of::<f64>();
+        let mut b = f
+            * (self.x.capacity()
+                + self.u.capacity()
+                + self.v.capacity()
+                + self.a.capacity()
+                + self.mass.capacity()
+                + self.inv_mass.capacity());
+        b += self.conn.capacity() * size_of::<[u32; 3]>();
+        b += self.geo.capacity() * size_of::<TriGeo>();
+        b += self.tri_pos.capacity() * 4;
+        for p in &self.parts {
+            b += p.f.capacity() * f + p.coh.capacity() * size_of::<CohElem>();
+        }
+        b += self.segs.iter().map(|s| s.capacity()).sum::<usize>() * size_of::<Segment>();
+        b += self.coh_loc.capacity() * size_of::<Option<(u32, u32)>>();
+        b += self.prescribed.capacity() * size_of::<Prescribed>();
+        b += self.tractions.capacity() * size_of::<TractionDof>();
+        b += self.partials.capacity() * 16;
+        b
+    }
+
+    /// Number of triangles.
+    pub fn n_triangles(&self) -> usize {
+        self.conn.len()
+    }
+    /// Number of active (not removed) cohesive elements.
+    pub fn n_cohesive_active(&self) -> usize {
+        self.parts
+            .iter()
+            .map(|p| p.coh.iter().filter(|c| !c.removed).count())
+            .sum()
+    }
+    /// Thickness \[m\].
+    pub fn thickness(&self) -> f64 {
+        self.thickness
+    }
+}
