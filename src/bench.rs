@@ -17,7 +17,7 @@ use std::time::Instant;
 use crate::case::{Case, CohesiveLaw, Component, Load, Material, MaterialModel};
 use crate::error::{Error, Result};
 use crate::mesh::structured::{default_settings, rectangle, rectangle_case, RectSpec};
-use crate::mesh::Mesh;
+use crate::mesh::{BoundaryGroup, Mesh, NodeId};
 use crate::solver::{EnergyCounters, Solver, SolverState};
 
 /// Arguments of `tearpath bench solver`.
@@ -62,74 +62,6 @@ fn model_of(name: &str) -> Result<MaterialModel> {
     }
 }
 
-/// Reorder the nodes of a mesh along a Hilbert curve (cache locality of the gather and
-/// scatter in the element pass); groups, pairs, twins follow.
-pub fn renumber_hilbert(mesh: &mut Mesh) {
-    let n = mesh.nodes.len();
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in &mesh.nodes {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    let span = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(f64::MIN_POSITIVE);
-    let order_bits = 16u32;
-    let side = (1u64 << order_bits) - 1;
-    let key = |p: &[f64; 2]| {
-        let mut x = (((p[0] - lo[0]) / span) * side as f64) as u64;
-        let mut y = (((p[1] - lo[1]) / span) * side as f64) as u64;
-        let mut d = 0u64;
-        let mut s = 1u64 << (order_bits - 1);
-        while s > 0 {
-            let rx = u64::from(x & s > 0);
-            let ry = u64::from(y & s > 0);
-            d += s * s * ((3 * rx) ^ ry);
-            if ry == 0 {
-                if rx == 1 {
-                    x = side - x;
-                    y = side - y;
-                }
-                std::mem::swap(&mut x, &mut y);
-            }
-            s >>= 1;
-        }
-        d
-    };
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by_key(|&i| (key(&mesh.nodes[i]), i));
-    let mut new_of = vec![0u32; n];
-    for (new, &old) in order.iter().enumerate() {
-        new_of[old] = new as u32;
-    }
-    let map = |i: u32| new_of[i as usize];
-    mesh.nodes = order.iter().map(|&i| mesh.nodes[i]).collect();
-    for t in mesh.triangles.iter_mut() {
-        *t = t.map(map);
-    }
-    for p in mesh.pairs.iter_mut() {
-        p.nodes = p.nodes.map(map);
-    }
-    for g in mesh.groups.iter_mut() {
-        for x in g.nodes.iter_mut() {
-            *x = map(*x);
-        }
-        g.nodes.sort_unstable();
-        for e in g.edges.iter_mut() {
-            *e = e.map(map);
-        }
-    }
-    for t in mesh.tips.iter_mut() {
-        t.node = map(t.node);
-    }
-    if mesh.twin.len() == n {
-        mesh.twin = order.iter().map(|&i| map(mesh.twin[i])).collect();
-    }
-    if mesh.crack_side.len() == n {
-        mesh.crack_side = order.iter().map(|&i| mesh.crack_side[i]).collect();
-    }
-}
-
 /// The mesh of the benchmark: a gmsh file (physical curve `bottom` becomes the group
 /// `bottom`) or a structured square.
 fn bench_mesh(args: &SolverBenchArgs, cohesive: bool) -> Result<Mesh> {
@@ -157,18 +89,42 @@ fn bench_mesh(args: &SolverBenchArgs, cohesive: bool) -> Result<Mesh> {
     let path = args.mesh.as_ref().ok_or_else(|| {
         Error::Usage("bench solver: give --mesh FILE.msh or --structured NXxNY".into())
     })?;
-    let mut mesh = mesh_from_msh(path)?;
-    renumber_hilbert(&mut mesh);
-    Ok(mesh)
+    mesh_from_msh(path)
 }
 
-/// A gmsh file as a solver mesh: triangles (made counter-clockwise), physical curves as
-/// groups, no crack pairs.
+/// A gmsh file as a solver mesh: its triangles (counter-clockwise), the physical curve
+/// `bottom` as the group `bottom`, no crack pairs; nodes renumbered by reverse
+/// Cuthill-McKee as the meshing pipeline does ([`crate::mesh::split::rcm_order`]).
 fn mesh_from_msh(path: &std::path::Path) -> Result<Mesh> {
-    Err(Error::Usage(format!(
-        "bench solver --mesh {}: the MSH reader is not merged yet; use --structured NXxNY",
-        path.display()
-    )))
+    let raw = crate::mesh::msh::read_msh(path)?;
+    let edges = raw.lines_named("bottom");
+    if edges.is_empty() {
+        return Err(Error::Msh {
+            path: path.to_path_buf(),
+            line: 0,
+            message: "no line elements in a physical curve named `bottom`; the benchmark fixes that curve".into(),
+        });
+    }
+    let mut nodes: Vec<NodeId> = edges.iter().flatten().copied().collect();
+    nodes.sort_unstable();
+    nodes.dedup();
+    let n = raw.nodes.len();
+    let mut mesh = Mesh {
+        nodes: raw.nodes.clone(),
+        triangles: raw.triangles.clone(),
+        pairs: Vec::new(),
+        groups: vec![BoundaryGroup {
+            name: "bottom".into(),
+            nodes,
+            edges,
+        }],
+        tips: Vec::new(),
+        twin: (0..n as NodeId).collect(),
+        crack_side: vec![0; n],
+    };
+    let order = crate::mesh::split::rcm_order(n, &mesh.triangles, &mesh.pairs);
+    crate::mesh::split::renumber(&mut mesh, &order);
+    Ok(mesh)
 }
 
 fn bench_case(model: MaterialModel, threads: usize, height: f64) -> Case {
