@@ -1,10 +1,796 @@
-//! The propagation loop: mesh, map, solve to trigger, choose direction, advance, write.
+//! The propagation loop (paper Fig. 1): mesh, map, solve to trigger, choose direction,
+//! advance, write — until the body is cut, the load programme ends, or the increment limit.
+//!
+//! ```text
+//!   geometry_0 (case) ──► mesh ──► map state ──► solve until trigger ──► write iteration
+//!        ▲                                                   │
+//!        └──────── advance tips by da ◄── choose theta_P ◄───┘
+//! ```
+//!
+//! Each step is one function below, and says what it reads and writes:
+//! [`mesh_step`], [`map_step`], [`solve_step`], [`direction_step`], [`advance_step`],
+//! [`write_step`].
 
-use std::path::Path;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
+use serde::Serialize;
+
+use crate::case::{dist, Case, CrackEnd, Geometry, OnCut, Point, Trigger};
+use crate::criterion::{self, Direction, TipPatch};
 use crate::error::{Error, Result};
+use crate::fields::RecoveredField;
+use crate::mesh::Mesh;
+use crate::output::{self, Vtu};
+use crate::pipeline::{self, Meshed};
+use crate::solver::{Energies, RunEnd, Solver, SolverState};
+use crate::{geometry, gmsh, mapping};
+
+/// Energies in `summary.json` \[J\] (a copy of [`Energies`]).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct EnergyRecord {
+    pub external_work: f64,
+    pub strain: f64,
+    pub kinetic: f64,
+    pub cohesive_dissipated: f64,
+    pub cohesive_elastic: f64,
+    pub damping_work: f64,
+    pub balance_error: f64,
+}
+
+impl From<Energies> for EnergyRecord {
+    fn from(e: Energies) -> Self {
+        EnergyRecord {
+            external_work: e.external_work,
+            strain: e.strain,
+            kinetic: e.kinetic,
+            cohesive_dissipated: e.cohesive_dissipated,
+            cohesive_elastic: e.cohesive_elastic,
+            damping_work: e.damping_work,
+            balance_error: e.balance_error,
+        }
+    }
+}
+
+/// Options of a run that do not belong in the case file.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Print progress on stderr.
+    pub progress: bool,
+}
 
 /// `tearpath run CASE.json --out DIR`.
-pub fn run_command(_case: &Path, _out: &Path) -> Result<()> {
-    Err(Error::Usage("`run` is not built yet".into()))
+pub fn run_command(case_path: &Path, out: &Path) -> Result<()> {
+    let case = Case::from_file(case_path)?;
+    gmsh::gmsh_version()?;
+    let summary = run(&case, out, &RunOptions { progress: true })?;
+    println!(
+        "{}: {} after {} increment(s), crack length {:.4e} m, peak load {:.4e} N, energy balance error {:.2}%, wall {:.1} s",
+        summary.status,
+        summary.reason,
+        summary.increments,
+        summary.crack_length_m,
+        summary.peak_load_n,
+        100.0 * summary.energy_balance_error,
+        summary.wall_s.total
+    );
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// Records written to disk
+// ---------------------------------------------------------------------------------------
+
+/// One increment of one tip, as written in `path.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct IncrementRecord {
+    pub iteration: usize,
+    pub crack: usize,
+    /// Which end of the crack grew ("start" / "end").
+    pub end: &'static str,
+    /// \[s\]
+    pub time: f64,
+    /// Load-point displacement (first displacement load) \[m\].
+    pub load_displacement: f64,
+    /// Reaction force on that boundary piece, along its component \[N\].
+    pub load_force: f64,
+    /// Tip position before the increment \[m\].
+    pub tip: Point,
+    /// Direction taken, relative to the previous crack direction \[deg\].
+    pub theta_p_deg: f64,
+    /// Absolute direction of the new segment, from +x, CCW \[deg\].
+    pub heading_deg: f64,
+    /// Per ring: local maximum of sigma_norm \[deg\] (null where none).
+    pub theta_norm_deg: Vec<Option<f64>>,
+    /// Per ring: local minimum of SED \[deg\] (null where none).
+    pub theta_sed_deg: Vec<Option<f64>>,
+    /// Trigger value at the trigger (sigma_norm \[Pa\] or damage \[-\]).
+    pub trigger_value: f64,
+    /// Why straight ahead was taken, if it was.
+    pub fallback: Option<String>,
+    /// The segment reached a free boundary: the body is cut there.
+    pub cut: bool,
+}
+
+/// `path.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct PathFile {
+    pub case: String,
+    /// Crack polylines \[m\], same shape as `reference_path.json`.
+    pub cracks: Vec<PathCrack>,
+    pub increments: Vec<IncrementRecord>,
+}
+
+/// One crack polyline in `path.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct PathCrack {
+    pub points: Vec<Point>,
+    /// Per segment: carries cohesive elements (false: initial notch).
+    pub cohesive: Vec<bool>,
+}
+
+/// Wall time split \[s\].
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct WallTime {
+    pub meshing: f64,
+    pub mapping: f64,
+    pub solving: f64,
+    pub direction: f64,
+    pub output: f64,
+    pub total: f64,
+}
+
+/// One remesh: energy change caused by the mapping.
+#[derive(Debug, Clone, Serialize)]
+pub struct RemeshRecord {
+    pub iteration: usize,
+    pub nodes: usize,
+    pub triangles: usize,
+    /// Strain energy before / after mapping \[J\].
+    pub strain_before: f64,
+    pub strain_after: f64,
+    /// Kinetic energy before / after mapping \[J\].
+    pub kinetic_before: f64,
+    pub kinetic_after: f64,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSummary {
+    pub case: String,
+    /// "finished" or "failed".
+    pub status: String,
+    /// Why it stopped.
+    pub reason: String,
+    pub increments: usize,
+    pub iterations: usize,
+    /// Total crack length, all cracks \[m\].
+    pub crack_length_m: f64,
+    /// Largest load-point reaction \[N\].
+    pub peak_load_n: f64,
+    /// Energy balance error at the end (see solver) \[-\].
+    pub energy_balance_error: f64,
+    /// Largest balance error sampled during the run \[-\].
+    pub max_energy_balance_error: f64,
+    /// Kinetic / strain energy ratio just before the first trigger \[-\].
+    pub kinetic_strain_ratio_first_trigger: Option<f64>,
+    pub final_energies: Option<EnergyRecord>,
+    pub time_step_s: Vec<f64>,
+    pub solver_steps: u64,
+    pub remeshes: Vec<RemeshRecord>,
+    pub wall_s: WallTime,
+}
+
+// ---------------------------------------------------------------------------------------
+// The loop
+// ---------------------------------------------------------------------------------------
+
+/// Why the loop ends.
+#[derive(Debug, Clone, PartialEq)]
+enum Stop {
+    EndOfLoad,
+    MaxIncrements,
+    Cut,
+    CutAndFailed,
+}
+
+impl Stop {
+    fn describe(&self) -> &'static str {
+        match self {
+            Stop::EndOfLoad => "end of the load programme",
+            Stop::MaxIncrements => "maximum number of increments reached",
+            Stop::Cut => "the crack reached a free boundary: the body is cut",
+            Stop::CutAndFailed => "the body is cut and the last cohesive elements have failed",
+        }
+    }
+}
+
+/// Everything the loop carries from one iteration to the next.
+struct Run<'a> {
+    case: &'a Case,
+    out: PathBuf,
+    opts: RunOptions,
+    geometry: Geometry,
+    path: PathFile,
+    history: History,
+    summary: RunSummary,
+    pvd: Vec<(f64, String)>,
+    started: Instant,
+    cut: bool,
+}
+
+/// Run the propagation loop of `case` into `out` (created; must be empty or absent).
+/// On an error, the finished iterations, `path.json`, `history.csv` and a `summary.json`
+/// with status "failed" and the message stay on disk.
+pub fn run(case: &Case, out: &Path, opts: &RunOptions) -> Result<RunSummary> {
+    let end_time = case.solver.end_time.ok_or_else(|| Error::CaseValue {
+        path: case.source.clone(),
+        field: "solver.end_time".into(),
+        message: "`run` needs the end of the load programme [s]".into(),
+    })?;
+    prepare_out_dir(out)?;
+    let mut r = Run {
+        case,
+        out: out.to_path_buf(),
+        opts: opts.clone(),
+        geometry: case.geometry.clone(),
+        path: PathFile { case: case.name.clone(), cracks: vec![], increments: vec![] },
+        history: History::create(&out.join("history.csv"))?,
+        summary: RunSummary {
+            case: case.name.clone(),
+            status: "running".into(),
+            reason: String::new(),
+            increments: 0,
+            iterations: 0,
+            crack_length_m: 0.0,
+            peak_load_n: 0.0,
+            energy_balance_error: 0.0,
+            max_energy_balance_error: 0.0,
+            kinetic_strain_ratio_first_trigger: None,
+            final_energies: None,
+            time_step_s: vec![],
+            solver_steps: 0,
+            remeshes: vec![],
+            wall_s: WallTime::default(),
+        },
+        pvd: vec![],
+        started: Instant::now(),
+        cut: false,
+    };
+    match r.iterate(end_time) {
+        Ok(stop) => {
+            r.summary.status = "finished".into();
+            r.summary.reason = stop.describe().into();
+            r.finish()?;
+            Ok(r.summary)
+        }
+        Err(e) => {
+            r.summary.status = "failed".into();
+            r.summary.reason = e.to_string();
+            // Best effort: the error itself is what the user must see.
+            let _ = r.finish();
+            Err(e)
+        }
+    }
+}
+
+fn prepare_out_dir(out: &Path) -> Result<()> {
+    if out.exists() {
+        let mut entries = std::fs::read_dir(out).map_err(|e| Error::io(out, "cannot read output directory", e))?;
+        if entries.next().is_some() {
+            return Err(Error::Usage(format!(
+                "output directory {} is not empty; give a new directory (tearpath never overwrites a run)",
+                out.display()
+            )));
+        }
+    }
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, "cannot create output directory", e))
+}
+
+impl Run<'_> {
+    /// The loop of paper Fig. 1.
+    fn iterate(&mut self, end_time: f64) -> Result<Stop> {
+        let mut previous: Option<Previous> = None;
+        let mut k = 0;
+        loop {
+            let meshed = self.mesh_step(k)?;
+            let mut solver = Solver::new(&meshed.mesh, self.case)?;
+            self.summary.time_step_s.push(solver.dt());
+            if let Some(prev) = previous.take() {
+                self.map_step(k, &prev, &meshed.mesh, &mut solver)?;
+            }
+            let end = self.solve_step(&meshed.mesh, &mut solver, end_time)?;
+            self.write_step(k, &meshed, &solver)?;
+            self.summary.iterations = k + 1;
+            self.summary.final_energies = Some(solver.energies().into());
+            let tips = match end {
+                SolveEnd::EndOfLoad => return Ok(Stop::EndOfLoad),
+                SolveEnd::AllFailed => return Ok(Stop::CutAndFailed),
+                SolveEnd::Triggered(tips) => tips,
+            };
+            if self.summary.increments >= self.case.propagation.max_increments {
+                return Ok(Stop::MaxIncrements);
+            }
+            let dirs = self.direction_step(&meshed.mesh, &solver, &tips)?;
+            let shifts = self.advance_step(k, &solver, &meshed.mesh, &tips, &dirs)?;
+            previous = Some(Previous {
+                energies: solver.energies(),
+                state: solver.state()?,
+                mesh: meshed.mesh,
+                s_shift: shifts,
+            });
+            k += 1;
+            if self.cut && self.case.propagation.on_cut == OnCut::Stop {
+                // Mesh the cut body once more so that its final geometry is on disk.
+                self.mesh_step(k)?;
+                self.summary.iterations = k + 1;
+                return Ok(Stop::Cut);
+            }
+        }
+    }
+
+    /// Mesh: reads the current geometry; writes `iter_kkk/mesh.*`.
+    fn mesh_step(&mut self, k: usize) -> Result<Meshed> {
+        let t0 = Instant::now();
+        let m = pipeline::mesh_iteration(self.case, &self.geometry, &pipeline::iteration_dir(&self.out, k))
+            .map_err(|e| Error::Propagation { increment: self.summary.increments, message: format!("meshing iteration {k}: {e}") })?;
+        self.summary.wall_s.meshing += t0.elapsed().as_secs_f64();
+        Ok(m)
+    }
+
+    /// Map: reads the old mesh and state; writes the new solver's state (u, v face-aware by
+    /// barycentric interpolation, cohesive history by position along the crack, time,
+    /// energy counters). Prescribed values are re-applied exactly by `set_state`. Records
+    /// the change of strain and kinetic energy the mapping caused.
+    fn map_step(&mut self, k: usize, prev: &Previous, new_mesh: &Mesh, solver: &mut Solver) -> Result<()> {
+        let t0 = Instant::now();
+        let old = &prev.state;
+        let node_map = mapping::NodeMap::new(&prev.mesh, new_mesh)?;
+        // Arc lengths are measured from each crack's first point: a crack that grew at its
+        // start has all its old positions shifted by the new segment's length.
+        let mut old_mesh_shifted;
+        let old_mesh = if prev.s_shift.iter().any(|&d| d != 0.0) {
+            old_mesh_shifted = prev.mesh.clone();
+            for p in &mut old_mesh_shifted.pairs {
+                p.s_mid += prev.s_shift.get(p.crack).copied().unwrap_or(0.0);
+            }
+            &old_mesh_shifted
+        } else {
+            &prev.mesh
+        };
+        let flat_hist: Vec<f64> = old.cohesive_delta_max.iter().flat_map(|d| [d[0], d[1]]).collect();
+        let hist = mapping::map_cohesive_history_k(old_mesh, &flat_hist, 2, new_mesh)?;
+        let mapped = SolverState {
+            time: old.time,
+            step: old.step,
+            u: node_map.apply(&old.u, 2)?,
+            v: node_map.apply(&old.v, 2)?,
+            cohesive_delta_max: hist.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
+            counters: old.counters,
+        };
+        solver.set_state(&mapped)?;
+        let after = solver.energies();
+        self.summary.remeshes.push(RemeshRecord {
+            iteration: k,
+            nodes: new_mesh.nodes.len(),
+            triangles: new_mesh.triangles.len(),
+            strain_before: prev.energies.strain,
+            strain_after: after.strain,
+            kinetic_before: prev.energies.kinetic,
+            kinetic_after: after.kinetic,
+        });
+        self.summary.wall_s.mapping += t0.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// Solve: advances the solver until a tip triggers, the cut body has failed, or the end
+    /// of the load programme. The trigger is checked every [`CHECK_EVERY`] steps on the tip
+    /// patches only (the stress recovered over the triangles around the tip).
+    fn solve_step(&mut self, mesh: &Mesh, solver: &mut Solver, end_time: f64) -> Result<SolveEnd> {
+        let t0 = Instant::now();
+        let case = self.case;
+        let settings = &case.propagation;
+        let growing: Vec<usize> = (0..mesh.tips.len()).filter(|&i| mesh.tips[i].grows).collect();
+        let mut patches: Vec<TipPatch> =
+            growing.iter().map(|&i| TipPatch::new(mesh, mesh.tips[i].position, &settings.ring_radii)).collect();
+        let tip_pairs: Vec<Option<usize>> = growing.iter().map(|&i| tip_pair(mesh, mesh.tips[i].node)).collect();
+        let trigger = case.propagation.trigger;
+        let mut triggered: Vec<(usize, f64)> = Vec::new();
+        let history = &mut self.history;
+        let interval = case.solver.output_interval.unwrap_or(end_time / 1000.0);
+        let cut = self.cut;
+        let mut max_balance = self.summary.max_energy_balance_error;
+        let mut peak = self.summary.peak_load_n;
+        let crack_length: f64 = self.geometry.cracks.iter().map(|c| c.length()).sum();
+        let mut io_err: Option<Error> = None;
+        let end = solver.run_until(end_time, CHECK_EVERY, &mut |s: &Solver| {
+            if s.time() >= history.next_time {
+                let row = HistoryRow::sample(case, s, crack_length);
+                peak = peak.max(row.load_force.abs());
+                max_balance = max_balance.max(row.energies.balance_error);
+                if let Err(e) = history.write(&row, interval) {
+                    io_err = Some(e);
+                    return true;
+                }
+            }
+            if cut {
+                return all_failed(s, mesh);
+            }
+            triggered.clear();
+            for (j, &tip) in growing.iter().enumerate() {
+                let t = &mesh.tips[tip];
+                let (value, limit) = match trigger {
+                    Trigger::Stress(limit) => {
+                        let patch = &mut patches[j];
+                        patch.update(|e| {
+                            let st = s.element_stress(e);
+                            [st[0], st[1], st[2], s.element_sed(e)]
+                        });
+                        (criterion::trigger_value(&*patch, t.position, t.direction, settings), limit)
+                    }
+                    Trigger::Damage(limit) => {
+                        let d = tip_pairs[j]
+                            .and_then(|p| s.cohesive_probe(p))
+                            .map(|c| c.damage[0].max(c.damage[1]))
+                            .unwrap_or(0.0);
+                        // A free notch tip has no cohesive element: fall back on the stress.
+                        (d, limit)
+                    }
+                };
+                if std::env::var_os("TEARPATH_DEBUG").is_some() && s.steps() % 5000 == 0 {
+                    eprintln!("debug: t = {:.4e} s, tip {tip}: trigger value {value:.4e} (limit {limit:.4e})", s.time());
+                }
+                if value >= limit {
+                    triggered.push((tip, value));
+                }
+            }
+            !triggered.is_empty()
+        })?;
+        if let Some(e) = io_err {
+            return Err(e);
+        }
+        self.summary.max_energy_balance_error = max_balance;
+        self.summary.peak_load_n = peak;
+        if self.summary.kinetic_strain_ratio_first_trigger.is_none() && !triggered.is_empty() {
+            let e = solver.energies();
+            self.summary.kinetic_strain_ratio_first_trigger =
+                Some(if e.strain > 0.0 { e.kinetic / e.strain } else { f64::INFINITY });
+        }
+        self.summary.solver_steps = solver.steps();
+        self.summary.wall_s.solving += t0.elapsed().as_secs_f64();
+        Ok(match end {
+            RunEnd::EndTime => SolveEnd::EndOfLoad,
+            RunEnd::Stopped if cut => SolveEnd::AllFailed,
+            RunEnd::Stopped => SolveEnd::Triggered(triggered),
+        })
+    }
+
+    /// Choose direction: reads the stress field of the solver around each triggered tip;
+    /// returns theta_P per tip (paper eqs. 3-5).
+    fn direction_step(&mut self, mesh: &Mesh, solver: &Solver, tips: &[(usize, f64)]) -> Result<Vec<Direction>> {
+        let t0 = Instant::now();
+        let values: Vec<[f64; 4]> = (0..mesh.triangles.len())
+            .map(|e| {
+                let s = solver.element_stress(e);
+                [s[0], s[1], s[2], solver.element_sed(e)]
+            })
+            .collect();
+        let field = RecoveredField::new(mesh, &values);
+        let dirs = tips
+            .iter()
+            .map(|&(i, _)| {
+                let t = &mesh.tips[i];
+                criterion::choose_direction(&field, t.position, t.direction, &self.case.propagation)
+            })
+            .collect();
+        self.summary.wall_s.direction += t0.elapsed().as_secs_f64();
+        Ok(dirs)
+    }
+
+    /// Advance: reads the tips and directions; writes the new geometry (one cohesive
+    /// segment of length da per triggered tip, ended on the boundary when it would reach
+    /// it) and the increment records of `path.json`. Returns, per crack, the length added
+    /// at its first point (arc lengths along that crack shift by it).
+    fn advance_step(&mut self, k: usize, solver: &Solver, mesh: &Mesh, tips: &[(usize, f64)], dirs: &[Direction]) -> Result<Vec<f64>> {
+        let case = self.case;
+        let (load_u, load_f) = load_point(case, solver);
+        let mut shifts = vec![0.0; self.geometry.cracks.len()];
+        for (&(i, value), d) in tips.iter().zip(dirs) {
+            let tip = mesh.tips[i];
+            let heading = tip.direction[1].atan2(tip.direction[0]) + d.theta_p_deg.to_radians();
+            let step = advance_tip(case, &self.geometry, tip.crack, tip.at_end, heading)
+                .map_err(|message| Error::Propagation { increment: self.summary.increments, message })?;
+            let crack = &mut self.geometry.cracks[tip.crack];
+            if tip.at_end {
+                crack.points.push(step.point);
+                crack.cohesive.push(true);
+                if step.cut {
+                    crack.end = CrackEnd::Mouth;
+                }
+            } else {
+                shifts[tip.crack] += dist(step.point, crack.points[0]);
+                crack.points.insert(0, step.point);
+                crack.cohesive.insert(0, true);
+                if step.cut {
+                    crack.start = CrackEnd::Mouth;
+                }
+            }
+            self.cut |= step.cut;
+            self.summary.increments += 1;
+            let rec = IncrementRecord {
+                iteration: k,
+                crack: tip.crack,
+                end: if tip.at_end { "end" } else { "start" },
+                time: solver.time(),
+                load_displacement: load_u,
+                load_force: load_f,
+                tip: tip.position,
+                theta_p_deg: d.theta_p_deg,
+                heading_deg: heading.to_degrees(),
+                theta_norm_deg: d.theta_norm_deg.clone(),
+                theta_sed_deg: d.theta_sed_deg.clone(),
+                trigger_value: value,
+                fallback: d.fallback.clone(),
+                cut: step.cut,
+            };
+            if self.opts.progress {
+                eprintln!(
+                    "increment {:>3}  t = {:.4e} s  load u = {:+.4e} m  F = {:+.4e} N  tip ({:.4e}, {:.4e}) m  theta_P = {:+6.2} deg{}",
+                    self.summary.increments,
+                    rec.time,
+                    load_u,
+                    load_f,
+                    step.point[0],
+                    step.point[1],
+                    d.theta_p_deg,
+                    if step.cut { "  (body cut)" } else { "" }
+                );
+            }
+            self.path.increments.push(rec);
+        }
+        self.write_path()?;
+        Ok(shifts)
+    }
+
+    /// Write: reads the solver state at the trigger; writes `iter_kkk/fields.vtu`, the PVD
+    /// index and `path.json`.
+    fn write_step(&mut self, k: usize, meshed: &Meshed, solver: &Solver) -> Result<()> {
+        let t0 = Instant::now();
+        let mesh = &meshed.mesh;
+        let mut vtu = Vtu::from_mesh(mesh);
+        let pairs2 = |f: &[f64]| f.chunks_exact(2).map(|c| [c[0], c[1]]).collect::<Vec<[f64; 2]>>();
+        vtu.add_point_vector("displacement", &pairs2(solver.displacement()))?;
+        vtu.add_point_vector("velocity", &pairs2(solver.velocity()))?;
+        let n = mesh.triangles.len();
+        let mut stress = Vec::with_capacity(3 * n);
+        let mut sed = Vec::with_capacity(n);
+        for e in 0..n {
+            stress.extend_from_slice(&solver.element_stress(e));
+            sed.push(solver.element_sed(e));
+        }
+        vtu.add_triangle_array("stress_xx_yy_xy", 3, &stress)?;
+        vtu.add_triangle_scalar("strain_energy_density", &sed)?;
+        let damage: Vec<f64> = solver.cohesive_damage().iter().map(|d| if d.is_finite() { *d } else { 0.0 }).collect();
+        vtu.add_pair_scalar("damage", &damage)?;
+        let file = meshed.dir.join("fields.vtu");
+        vtu.write(&file)?;
+        self.pvd.push((solver.time(), format!("iter_{k:03}/fields.vtu")));
+        output::write_pvd(&self.out.join("series.pvd"), &self.pvd)?;
+        self.write_path()?;
+        self.summary.wall_s.output += t0.elapsed().as_secs_f64();
+        if self.opts.progress && k == 0 {
+            eprintln!(
+                "iteration 0: {} nodes, {} triangles, dt = {:.3e} s",
+                mesh.nodes.len(),
+                mesh.triangles.len(),
+                solver.dt()
+            );
+        }
+        Ok(())
+    }
+
+    fn write_path(&mut self) -> Result<()> {
+        self.path.cracks = self
+            .geometry
+            .cracks
+            .iter()
+            .map(|c| PathCrack { points: c.points.clone(), cohesive: c.cohesive.clone() })
+            .collect();
+        output::write_json(&self.out.join("path.json"), &self.path)
+    }
+
+    /// Final files: path.json, summary.json (always, also after an error).
+    fn finish(&mut self) -> Result<()> {
+        self.summary.crack_length_m = self.geometry.cracks.iter().map(|c| c.length()).sum();
+        self.summary.wall_s.total = self.started.elapsed().as_secs_f64();
+        self.history.flush()?;
+        self.write_path()?;
+        output::write_json(&self.out.join("summary.json"), &self.summary)
+    }
+}
+
+enum SolveEnd {
+    EndOfLoad,
+    AllFailed,
+    /// (tip index in mesh.tips, trigger value)
+    Triggered(Vec<(usize, f64)>),
+}
+
+// ---------------------------------------------------------------------------------------
+// Advance
+// ---------------------------------------------------------------------------------------
+
+/// Result of advancing one tip.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TipStep {
+    /// New end point of the crack \[m\].
+    pub point: Point,
+    /// The segment ends on a free boundary or a hole.
+    pub cut: bool,
+}
+
+/// A new segment from the tip of `crack` (its last point if `at_end`, else its first) in the
+/// absolute direction `heading` \[rad\], of length da. If it would reach or pass the outer
+/// boundary or a hole, or end closer than [`CUT_MARGIN`] x size_tip to one, it ends on that
+/// boundary instead: the body is cut there. Meeting another crack (or this crack's own
+/// earlier segments) is an error: merging cracks is not supported.
+pub fn advance_tip(case: &Case, g: &Geometry, crack: usize, at_end: bool, heading: f64) -> std::result::Result<TipStep, String> {
+    let c = &g.cracks[crack];
+    let tip = if at_end { c.points[c.points.len() - 1] } else { c.points[0] };
+    let da = case.propagation.increment_length;
+    let margin = CUT_MARGIN * case.mesh.size_tip;
+    let dir = [heading.cos(), heading.sin()];
+    let reach = [tip[0] + (da + margin) * dir[0], tip[1] + (da + margin) * dir[1]];
+    if let Some(hit) = geometry::first_boundary_hit(&g.outer, &g.holes, tip, reach) {
+        return Ok(TipStep { point: hit.point, cut: true });
+    }
+    let point = [tip[0] + da * dir[0], tip[1] + da * dir[1]];
+    for (j, other) in g.cracks.iter().enumerate() {
+        let nseg = other.points.len() - 1;
+        for s in 0..nseg {
+            if j == crack && ((at_end && s + 1 == nseg) || (!at_end && s == 0)) {
+                continue;
+            }
+            let (a, b) = (other.points[s], other.points[s + 1]);
+            if geometry::segment_distance(tip, point, a, b) < margin {
+                return Err(format!(
+                    "the increment of crack {crack} from {} to {} would meet crack {j} segment {s}; merging cracks is not supported",
+                    geometry::fmt_pt(tip),
+                    geometry::fmt_pt(point)
+                ));
+            }
+        }
+    }
+    // Too close to the boundary sideways (running along it): end on its nearest point.
+    let mut nearest: Option<(f64, Point)> = None;
+    let consider = |poly: &[Point], nearest: &mut Option<(f64, Point)>| {
+        for i in 0..poly.len() {
+            let (_, q) = geometry::project_on_segment(point, poly[i], poly[(i + 1) % poly.len()]);
+            let d = dist(point, q);
+            if d < margin && nearest.map_or(true, |(bd, _)| d < bd) {
+                *nearest = Some((d, q));
+            }
+        }
+    };
+    consider(&g.outer, &mut nearest);
+    for h in &g.holes {
+        match h {
+            crate::case::Hole::Polygon { points } => consider(points, &mut nearest),
+            crate::case::Hole::Circle { center, radius } => {
+                let d = dist(point, *center);
+                if d - radius < margin && d > 0.0 {
+                    let q = [center[0] + (point[0] - center[0]) * radius / d, center[1] + (point[1] - center[1]) * radius / d];
+                    if nearest.map_or(true, |(bd, _)| d - radius < bd) {
+                        nearest = Some((d - radius, q));
+                    }
+                }
+            }
+        }
+    }
+    if let Some((_, q)) = nearest {
+        return Ok(TipStep { point: q, cut: true });
+    }
+    Ok(TipStep { point, cut: false })
+}
+
+/// An increment that would end closer than this many tip sizes to a free boundary ends on
+/// it (the geometry checks refuse a tip within one tip size of a line) \[-\].
+pub const CUT_MARGIN: f64 = 1.5;
+
+/// The trigger is checked every this many solver steps (the tip patch only; at quasi-static
+/// loading rates the load changes by a negligible amount in that many steps).
+pub const CHECK_EVERY: u64 = 10;
+
+/// What the loop keeps of the previous iteration.
+struct Previous {
+    mesh: Mesh,
+    state: SolverState,
+    energies: Energies,
+    /// Per crack: length added at its first point.
+    s_shift: Vec<f64>,
+}
+
+/// The cohesive pair that ends at the tip node, if any.
+fn tip_pair(mesh: &Mesh, tip_node: u32) -> Option<usize> {
+    mesh.pairs.iter().position(|p| p.cohesive && (p.nodes[1] == tip_node || p.nodes[0] == tip_node))
+}
+
+/// Have all cohesive elements failed (or are there none)?
+fn all_failed(s: &Solver, _mesh: &Mesh) -> bool {
+    s.n_cohesive_active() == 0
+}
+
+// ---------------------------------------------------------------------------------------
+// History
+// ---------------------------------------------------------------------------------------
+
+/// Load-point displacement and reaction of the first displacement load \[m\], \[N\].
+fn load_point(case: &Case, solver: &Solver) -> (f64, f64) {
+    use crate::case::Load;
+    for l in &case.loads {
+        if let Load::Displacement { boundary, component, velocity, ramp_time } = l {
+            let u = velocity * crate::case::ramp_displacement(solver.time(), *ramp_time);
+            let f = solver
+                .reactions()
+                .iter()
+                .find(|(n, _)| n == boundary)
+                .map(|(_, r)| r[component.index()])
+                .unwrap_or(0.0);
+            return (u, f);
+        }
+    }
+    (0.0, 0.0)
+}
+
+struct HistoryRow {
+    time: f64,
+    load_displacement: f64,
+    load_force: f64,
+    energies: Energies,
+    crack_length: f64,
+}
+
+impl HistoryRow {
+    fn sample(case: &Case, s: &Solver, crack_length: f64) -> HistoryRow {
+        let (u, f) = load_point(case, s);
+        HistoryRow { time: s.time(), load_displacement: u, load_force: f, energies: s.energies(), crack_length }
+    }
+}
+
+/// `history.csv`, written as the run goes (buffered, flushed at each iteration's end).
+struct History {
+    path: PathBuf,
+    file: std::io::BufWriter<std::fs::File>,
+    next_time: f64,
+}
+
+impl History {
+    fn create(path: &Path) -> Result<History> {
+        let f = std::fs::File::create(path).map_err(|e| Error::io(path, "cannot create", e))?;
+        let mut h = History { path: path.to_path_buf(), file: std::io::BufWriter::new(f), next_time: 0.0 };
+        writeln!(
+            h.file,
+            "time_s,load_displacement_m,load_force_n,external_work_j,strain_energy_j,kinetic_energy_j,cohesive_dissipated_j,damping_work_j,energy_balance_error,crack_length_m"
+        )
+        .map_err(|e| Error::io(path, "cannot write", e))?;
+        Ok(h)
+    }
+
+    fn write(&mut self, r: &HistoryRow, interval: f64) -> Result<()> {
+        let e = &r.energies;
+        writeln!(
+            self.file,
+            "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+            r.time, r.load_displacement, r.load_force, e.external_work, e.strain, e.kinetic, e.cohesive_dissipated, e.damping_work, e.balance_error, r.crack_length
+        )
+        .map_err(|e| Error::io(&self.path, "cannot write", e))?;
+        self.next_time = r.time + interval;
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<()> {
+        self.file.flush().map_err(|e| Error::io(&self.path, "cannot write", e))
+    }
 }
