@@ -16,6 +16,16 @@
 //!          '-----------'
 //! ```
 //!
+//! A second test meshes the same disk with gmsh (unstructured Frontal-Delaunay, uniform
+//! h = 5 mm within 0.15 m of the tip, growing to 0.1 m at 0.6 m; the crack faces are the
+//! straight edges of two half-disks meshed as separate surfaces, so they come out
+//! duplicated) and samples rings at 12, 18, 24 h = 0.06, 0.09, 0.12 m (asserted), and at
+//! 1, 2, 3 h and 4, 6, 8 h (printed only). Measured (worst over mixities and rings):
+//! 1-3 h: SED minima tens of degrees off or missing, trigger value 13 % low; 4-8 h:
+//! 4.6 deg; 8-16 h: 2.1 deg; 12-24 h: 1.5 deg (SED near pure mode II; the error decays
+//! like h / r). The angle error is a discretisation error of the tip field that needs the
+//! rings many elements away from the tip, not a property of the criterion.
+//!
 //! The exact solution of this boundary-value problem is the Williams field itself (no
 //! T-stress, no higher terms): the whole disk is K-dominant, so the rings only need to be a
 //! few elements away from the tip, where the discretisation error of the singularity has
@@ -142,6 +152,125 @@ fn ring_directions_match_mts_and_min_sed_on_a_polar_mesh() {
         mesh.triangles.len()
     );
     let (worst, worst_trig) = check(&mesh, &boundary, &[0.05, 0.075, 0.1], "polar");
+    assert!(
+        worst < 2.0,
+        "worst ring-angle error {worst:.2} deg exceeds 2 deg"
+    );
+    assert!(
+        worst_trig < 0.02,
+        "trigger value off the Williams hoop stress by {:.2} %",
+        100.0 * worst_trig
+    );
+}
+
+/// The disk as two half-disks (upper, lower) sharing the line ahead of the tip: the crack
+/// faces are the two coincident straight edges from (-R, 0) to the tip.
+const DISK_GEO: &str = r#"
+Geometry.AutoCoherence = 0;
+R = 1; h = 0.005; H = 0.1;
+Point(1) = {0, 0, 0, h};
+Point(2) = {R, 0, 0, H};
+Point(3) = {-R, 0, 0, H};
+Point(4) = {-R, 0, 0, H};
+Point(6) = {0, R, 0, H};
+Point(7) = {0, -R, 0, H};
+Line(1) = {1, 2};
+Circle(2) = {2, 1, 6};
+Circle(3) = {6, 1, 3};
+Line(4) = {3, 1};
+Line(5) = {1, 4};
+Circle(6) = {4, 1, 7};
+Circle(7) = {7, 1, 2};
+Curve Loop(1) = {1, 2, 3, 4};
+Plane Surface(1) = {1};
+Curve Loop(2) = {5, 6, 7, -1};
+Plane Surface(2) = {2};
+Physical Surface("body") = {1, 2};
+Physical Curve("outer") = {2, 3, 6, 7};
+Physical Curve("crack_plus") = {4};
+Physical Curve("crack_minus") = {5};
+Field[1] = Distance;
+Field[1].PointsList = {1};
+Field[2] = Threshold;
+Field[2].InField = 1;
+Field[2].SizeMin = h;
+Field[2].SizeMax = H;
+Field[2].DistMin = 0.15;
+Field[2].DistMax = 0.6;
+Background Field = 2;
+Mesh.MeshSizeExtendFromBoundary = 0;
+Mesh.MeshSizeFromPoints = 0;
+Mesh.MeshSizeFromCurvature = 0;
+Mesh.Algorithm = 6;
+General.NumThreads = 1;
+Mesh.MshFileVersion = 2.2;
+Mesh 2;
+Save "disk.msh";
+"#;
+
+#[test]
+fn ring_directions_match_mts_and_min_sed_on_a_gmsh_mesh() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let geo = dir.path().join("disk.geo");
+    std::fs::write(&geo, DISK_GEO).expect("write geo");
+    tearpath::gmsh::run_gmsh(&geo, 60.0).expect("gmsh");
+    let raw = tearpath::mesh::msh::read_msh(&dir.path().join("disk.msh")).expect("read msh");
+    let n = raw.nodes.len();
+    let mut crack_side = vec![0i8; n];
+    for (name, side) in [("crack_plus", 1i8), ("crack_minus", -1)] {
+        for e in raw.lines_named(name) {
+            for v in e {
+                let v = v as usize;
+                // The tip node lies on both faces.
+                crack_side[v] = if crack_side[v] == -side || raw.nodes[v] == [0.0, 0.0] {
+                    2
+                } else {
+                    side
+                };
+            }
+        }
+    }
+    let mut boundary: Vec<usize> = raw
+        .lines_named("outer")
+        .iter()
+        .flat_map(|e| e.map(|v| v as usize))
+        .collect();
+    boundary.sort_unstable();
+    boundary.dedup();
+    let mesh = Mesh {
+        nodes: raw.nodes.clone(),
+        triangles: raw.triangles.clone(),
+        twin: (0..n as u32).collect(),
+        crack_side,
+        ..Default::default()
+    };
+    assert_eq!(
+        mesh.crack_side.iter().filter(|&&s| s == 2).count(),
+        1,
+        "one tip node"
+    );
+    let h = 0.005;
+    println!(
+        "gmsh mesh: {} nodes, {} triangles",
+        mesh.nodes.len(),
+        mesh.triangles.len()
+    );
+    // Measured only (printed): rings close to the tip, where the discrete field is far
+    // from the continuum one.
+    for ks in [[1.0, 2.0, 3.0], [4.0, 6.0, 8.0]] {
+        let radii = ks.map(|k| k * h);
+        let (w, t) = check(&mesh, &boundary, &radii, &format!("gmsh, rings {ks:?} h"));
+        println!(
+            "gmsh, rings {ks:?} h: worst {w:.2} deg, trigger {:.2} %",
+            100.0 * t
+        );
+    }
+    let (worst, worst_trig) = check(
+        &mesh,
+        &boundary,
+        &[12.0 * h, 18.0 * h, 24.0 * h],
+        "gmsh, rings 12-24 h",
+    );
     assert!(
         worst < 2.0,
         "worst ring-angle error {worst:.2} deg exceeds 2 deg"
