@@ -196,3 +196,53 @@ fn mapping_a_large_mesh_is_fast_enough_to_report() {
         assert!((vb[v] - (1.0 + p[0] - 2.0 * p[1])).abs() < 1e-11);
     }
 }
+
+#[test]
+fn a_node_just_outside_the_old_mesh_takes_the_nearest_boundary_value() {
+    // A boundary node of B moved outwards by 1e-11 m (rounding of a boundary point): it
+    // takes the value at the nearest point of the old mesh, exact for a linear field.
+    let (a, mut b) = meshes();
+    let v = b
+        .nodes
+        .iter()
+        .position(|p| (p[0] - 1.0).abs() < 1e-12 && p[1].abs() < 0.5)
+        .expect("right-edge node");
+    let p0 = b.nodes[v];
+    b.nodes[v][0] += 1e-11;
+    let va: Vec<f64> = a.nodes.iter().map(|p| 2.0 * p[0] + 3.0 * p[1]).collect();
+    let m = NodeMap::new(&a, &b).expect("locate");
+    assert_eq!(m.clamped, 1);
+    assert!((m.max_clamp_distance - 1e-11).abs() < 1e-13);
+    let vb = m.apply(&va, 1).expect("map");
+    assert!((vb[v] - (2.0 * p0[0] + 3.0 * p0[1])).abs() < 1e-10);
+}
+
+#[test]
+fn the_recovered_field_is_side_aware_on_the_crack_faces() {
+    // Element value 1 in triangles on the plus side of the crack line region (centroid
+    // y > 0), 0 below; at a crack-face point the plus hint sees the upper average, the
+    // minus hint the lower one.
+    let (a, _) = meshes();
+    let elem: Vec<[f64; 4]> = (0..a.triangles.len())
+        .map(|t| {
+            let y: f64 = a.triangles[t]
+                .iter()
+                .map(|&v| a.nodes[v as usize][1])
+                .sum::<f64>()
+                / 3.0;
+            if y > 0.0 {
+                [1.0; 4]
+            } else {
+                [0.0; 4]
+            }
+        })
+        .collect();
+    let f = tearpath::fields::RecoveredField::new(&a, &elem);
+    let p = [-0.5125, 0.0];
+    let up = f.eval(p, 1).expect("inside")[0];
+    let down = f.eval(p, -1).expect("inside")[0];
+    assert!(
+        (up - 1.0).abs() < 1e-12 && down.abs() < 1e-12,
+        "up {up}, down {down}"
+    );
+}
