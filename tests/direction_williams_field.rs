@@ -142,6 +142,19 @@ fn check(mesh: &Mesh, boundary: &[usize], radii: &[f64], label: &str) -> (f64, f
     (worst, worst_trig)
 }
 
+/// The tolerance on the angles (2 deg) and ours on the trigger value (2 %).
+fn assert_within_tolerance(worst: f64, worst_trig: f64) {
+    assert!(
+        worst < 2.0,
+        "worst ring-angle error {worst:.2} deg exceeds 2 deg"
+    );
+    assert!(
+        worst_trig < 0.02,
+        "trigger value off the Williams hoop stress by {:.2} %",
+        100.0 * worst_trig
+    );
+}
+
 #[test]
 fn ring_directions_match_mts_and_min_sed_on_a_polar_mesh() {
     // 144 sectors (2.5 deg), innermost ring 3.5e-3 m: element size ~ 2.2e-3 m at r = 0.05.
@@ -152,15 +165,7 @@ fn ring_directions_match_mts_and_min_sed_on_a_polar_mesh() {
         mesh.triangles.len()
     );
     let (worst, worst_trig) = check(&mesh, &boundary, &[0.05, 0.075, 0.1], "polar");
-    assert!(
-        worst < 2.0,
-        "worst ring-angle error {worst:.2} deg exceeds 2 deg"
-    );
-    assert!(
-        worst_trig < 0.02,
-        "trigger value off the Williams hoop stress by {:.2} %",
-        100.0 * worst_trig
-    );
+    assert_within_tolerance(worst, worst_trig);
 }
 
 /// The disk as two half-disks (upper, lower) sharing the line ahead of the tip: the crack
@@ -271,13 +276,5 @@ fn ring_directions_match_mts_and_min_sed_on_a_gmsh_mesh() {
         &[12.0 * h, 18.0 * h, 24.0 * h],
         "gmsh, rings 12-24 h",
     );
-    assert!(
-        worst < 2.0,
-        "worst ring-angle error {worst:.2} deg exceeds 2 deg"
-    );
-    assert!(
-        worst_trig < 0.02,
-        "trigger value off the Williams hoop stress by {:.2} %",
-        100.0 * worst_trig
-    );
+    assert_within_tolerance(worst, worst_trig);
 }
