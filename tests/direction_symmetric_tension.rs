@@ -17,7 +17,7 @@
 //! (+-70.5 deg) and step 0.5 deg, with rings at 4, 6, 8 h (asserted) and at 1-3 h (the
 //! case default of 1, 2, 3 x size_tip; printed only: those rings cut the first elements
 //! around the tip and the SED minima there were measured 12-33 deg off). Also checks that
-//! the trigger value from a tip patch equals the whole-mesh one.
+//! the trigger value and direction from a tip patch equal the whole-mesh ones.
 
 #[path = "direction_support/mod.rs"]
 mod support;
@@ -93,6 +93,11 @@ fn symmetric_tension_grows_straight_on_an_unsymmetric_mesh() {
             );
             assert!((tw - d.sigma_norm_max_inner).abs() <= 1e-9 * tw.abs());
             assert!(patch.recovery_triangles().len() < mesh.triangles.len() / 4);
+            let dp = choose_direction(&patch, [0.0, 0.0], [1.0, 0.0], &settings);
+            assert!(
+                (dp.theta_p_deg - d.theta_p_deg).abs() < 1e-9,
+                "patch {dp:?} vs whole {d:?}"
+            );
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");
