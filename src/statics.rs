@@ -294,6 +294,12 @@ impl<'a> StaticProblem<'a> {
         }
         for s in &self.springs {
             let nd = mesh.pairs[s.pair].nodes;
+            if let Some(&v) = nd.iter().find(|&&v| v as usize >= n) {
+                return Err(Error::StaticSolve(format!(
+                    "crack pair {} refers to node {v} but the mesh has {n} nodes",
+                    s.pair
+                )));
+            }
             if s.k_normal > 0.0 && s.k_tangent > 0.0 {
                 union(&mut parent, nd[0], nd[2]);
                 union(&mut parent, nd[1], nd[3]);
