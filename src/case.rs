@@ -293,6 +293,9 @@ pub struct PropagationFile {
     pub angle_step: Option<f64>,
     /// Trigger. Default: stress at the cohesive strength.
     pub trigger: Option<TriggerFile>,
+    /// Radius of the ring on which the stress trigger is evaluated \[m\]. Default: the
+    /// innermost of `ring_radii`.
+    pub trigger_radius: Option<f64>,
     /// Maximum number of increments. Default 200.
     pub max_increments: Option<usize>,
     /// Behaviour when the body is cut. Default `run_until_failed`.
@@ -528,6 +531,8 @@ pub struct Propagation {
     /// \[rad\]
     pub angle_step_rad: f64,
     pub trigger: Trigger,
+    /// Ring radius of the stress trigger \[m\].
+    pub trigger_radius: f64,
     pub max_increments: usize,
     pub on_cut: OnCut,
 }
@@ -958,6 +963,10 @@ impl Case {
                 Trigger::Damage(threshold)
             }
         };
+        let trigger_radius = c.positive(
+            "propagation.trigger_radius",
+            p.trigger_radius.unwrap_or(ring_radii[0]),
+        )?;
         let propagation = Propagation {
             increment_length,
             criterion: p.criterion.unwrap_or(Criterion::Mean),
@@ -965,6 +974,7 @@ impl Case {
             ring_radii,
             angle_step_rad: angle_step.to_radians(),
             trigger,
+            trigger_radius,
             max_increments: p.max_increments.unwrap_or(200),
             on_cut: p.on_cut.unwrap_or(OnCut::RunUntilFailed),
         };

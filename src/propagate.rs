@@ -194,16 +194,20 @@ enum Stop {
     MaxIncrements,
     Cut,
     CutAndFailed,
+    /// The next increment would meet a crack (merging is not supported).
+    WouldMerge(String),
 }
 
 impl Stop {
-    fn describe(&self) -> &'static str {
+    fn describe(&self) -> String {
         match self {
+            Stop::WouldMerge(m) => return format!("stopped before merging cracks: {m}"),
             Stop::EndOfLoad => "end of the load programme",
             Stop::MaxIncrements => "maximum number of increments reached",
             Stop::Cut => "the crack reached a free boundary: the body is cut",
             Stop::CutAndFailed => "the body is cut and the last cohesive elements have failed",
         }
+        .to_string()
     }
 }
 
@@ -219,6 +223,8 @@ struct Run<'a> {
     pvd: Vec<(f64, String)>,
     started: Instant,
     cut: bool,
+    /// Largest external work seen so far \[J\].
+    peak_work: f64,
 }
 
 /// Run the propagation loop of `case` into `out` (created; must be empty or absent).
@@ -236,7 +242,11 @@ pub fn run(case: &Case, out: &Path, opts: &RunOptions) -> Result<RunSummary> {
         out: out.to_path_buf(),
         opts: opts.clone(),
         geometry: case.geometry.clone(),
-        path: PathFile { case: case.name.clone(), cracks: vec![], increments: vec![] },
+        path: PathFile {
+            case: case.name.clone(),
+            cracks: vec![],
+            increments: vec![],
+        },
         history: History::create(&out.join("history.csv"))?,
         summary: RunSummary {
             case: case.name.clone(),
@@ -258,11 +268,12 @@ pub fn run(case: &Case, out: &Path, opts: &RunOptions) -> Result<RunSummary> {
         pvd: vec![],
         started: Instant::now(),
         cut: false,
+        peak_work: 0.0,
     };
     match r.iterate(end_time) {
         Ok(stop) => {
             r.summary.status = "finished".into();
-            r.summary.reason = stop.describe().into();
+            r.summary.reason = stop.describe();
             r.finish()?;
             Ok(r.summary)
         }
@@ -278,7 +289,8 @@ pub fn run(case: &Case, out: &Path, opts: &RunOptions) -> Result<RunSummary> {
 
 fn prepare_out_dir(out: &Path) -> Result<()> {
     if out.exists() {
-        let mut entries = std::fs::read_dir(out).map_err(|e| Error::io(out, "cannot read output directory", e))?;
+        let mut entries = std::fs::read_dir(out)
+            .map_err(|e| Error::io(out, "cannot read output directory", e))?;
         if entries.next().is_some() {
             return Err(Error::Usage(format!(
                 "output directory {} is not empty; give a new directory (tearpath never overwrites a run)",
@@ -304,7 +316,9 @@ impl Run<'_> {
             let end = self.solve_step(&meshed.mesh, &mut solver, end_time)?;
             self.write_step(k, &meshed, &solver)?;
             self.summary.iterations = k + 1;
-            self.summary.final_energies = Some(solver.energies().into());
+            let e = solver.energies();
+            self.summary.final_energies = Some(e.into());
+            self.summary.energy_balance_error = e.balance_error;
             let tips = match end {
                 SolveEnd::EndOfLoad => return Ok(Stop::EndOfLoad),
                 SolveEnd::AllFailed => return Ok(Stop::CutAndFailed),
@@ -314,7 +328,10 @@ impl Run<'_> {
                 return Ok(Stop::MaxIncrements);
             }
             let dirs = self.direction_step(&meshed.mesh, &solver, &tips)?;
-            let shifts = self.advance_step(k, &solver, &meshed.mesh, &tips, &dirs)?;
+            let shifts = match self.advance_step(k, &solver, &meshed.mesh, &tips, &dirs)? {
+                Advanced::Geometry(shifts) => shifts,
+                Advanced::WouldMerge(m) => return Ok(Stop::WouldMerge(m)),
+            };
             previous = Some(Previous {
                 energies: solver.energies(),
                 state: solver.state()?,
@@ -334,8 +351,15 @@ impl Run<'_> {
     /// Mesh: reads the current geometry; writes `iter_kkk/mesh.*`.
     fn mesh_step(&mut self, k: usize) -> Result<Meshed> {
         let t0 = Instant::now();
-        let m = pipeline::mesh_iteration(self.case, &self.geometry, &pipeline::iteration_dir(&self.out, k))
-            .map_err(|e| Error::Propagation { increment: self.summary.increments, message: format!("meshing iteration {k}: {e}") })?;
+        let m = pipeline::mesh_iteration(
+            self.case,
+            &self.geometry,
+            &pipeline::iteration_dir(&self.out, k),
+        )
+        .map_err(|e| Error::Propagation {
+            increment: self.summary.increments,
+            message: format!("meshing iteration {k}: {e}"),
+        })?;
         self.summary.wall_s.meshing += t0.elapsed().as_secs_f64();
         Ok(m)
     }
@@ -344,7 +368,13 @@ impl Run<'_> {
     /// barycentric interpolation, cohesive history by position along the crack, time,
     /// energy counters). Prescribed values are re-applied exactly by `set_state`. Records
     /// the change of strain and kinetic energy the mapping caused.
-    fn map_step(&mut self, k: usize, prev: &Previous, new_mesh: &Mesh, solver: &mut Solver) -> Result<()> {
+    fn map_step(
+        &mut self,
+        k: usize,
+        prev: &Previous,
+        new_mesh: &Mesh,
+        solver: &mut Solver,
+    ) -> Result<()> {
         let t0 = Instant::now();
         let old = &prev.state;
         let node_map = mapping::NodeMap::new(&prev.mesh, new_mesh)?;
@@ -360,7 +390,11 @@ impl Run<'_> {
         } else {
             &prev.mesh
         };
-        let flat_hist: Vec<f64> = old.cohesive_delta_max.iter().flat_map(|d| [d[0], d[1]]).collect();
+        let flat_hist: Vec<f64> = old
+            .cohesive_delta_max
+            .iter()
+            .flat_map(|d| [d[0], d[1]])
+            .collect();
         let hist = mapping::map_cohesive_history_k(old_mesh, &flat_hist, 2, new_mesh)?;
         let mapped = SolverState {
             time: old.time,
@@ -392,16 +426,28 @@ impl Run<'_> {
         let t0 = Instant::now();
         let case = self.case;
         let settings = &case.propagation;
-        let growing: Vec<usize> = (0..mesh.tips.len()).filter(|&i| mesh.tips[i].grows).collect();
-        let mut patches: Vec<TipPatch> =
-            growing.iter().map(|&i| TipPatch::new(mesh, mesh.tips[i].position, &settings.ring_radii)).collect();
-        let tip_pairs: Vec<Option<usize>> = growing.iter().map(|&i| tip_pair(mesh, mesh.tips[i].node)).collect();
+        let growing: Vec<usize> = (0..mesh.tips.len())
+            .filter(|&i| mesh.tips[i].grows)
+            .collect();
+        let trigger_rings = crate::case::Propagation {
+            ring_radii: vec![settings.trigger_radius],
+            ..settings.clone()
+        };
+        let mut patches: Vec<TipPatch> = growing
+            .iter()
+            .map(|&i| TipPatch::new(mesh, mesh.tips[i].position, &trigger_rings.ring_radii))
+            .collect();
+        let tip_pairs: Vec<Option<usize>> = growing
+            .iter()
+            .map(|&i| tip_pair(mesh, mesh.tips[i].node))
+            .collect();
         let trigger = case.propagation.trigger;
         let mut triggered: Vec<(usize, f64)> = Vec::new();
         let history = &mut self.history;
         let interval = case.solver.output_interval.unwrap_or(end_time / 1000.0);
         let cut = self.cut;
         let mut max_balance = self.summary.max_energy_balance_error;
+        let mut peak_work = self.peak_work;
         let mut peak = self.summary.peak_load_n;
         let crack_length: f64 = self.geometry.cracks.iter().map(|c| c.length()).sum();
         let mut io_err: Option<Error> = None;
@@ -409,7 +455,11 @@ impl Run<'_> {
             if s.time() >= history.next_time {
                 let row = HistoryRow::sample(case, s, crack_length);
                 peak = peak.max(row.load_force.abs());
-                max_balance = max_balance.max(row.energies.balance_error);
+                // Relative balance error is meaningless while almost no work has been done.
+                if row.energies.external_work >= BALANCE_FLOOR * peak_work {
+                    max_balance = max_balance.max(row.energies.balance_error);
+                }
+                peak_work = peak_work.max(row.energies.external_work);
                 if let Err(e) = history.write(&row, interval) {
                     io_err = Some(e);
                     return true;
@@ -428,7 +478,7 @@ impl Run<'_> {
                             let st = s.element_stress(e);
                             [st[0], st[1], st[2], s.element_sed(e)]
                         });
-                        (criterion::trigger_value(&*patch, t.position, t.direction, settings), limit)
+                        (criterion::trigger_value(&*patch, t.position, t.direction, &trigger_rings), limit)
                     }
                     Trigger::Damage(limit) => {
                         let d = tip_pairs[j]
@@ -452,11 +502,15 @@ impl Run<'_> {
             return Err(e);
         }
         self.summary.max_energy_balance_error = max_balance;
+        self.peak_work = peak_work;
         self.summary.peak_load_n = peak;
         if self.summary.kinetic_strain_ratio_first_trigger.is_none() && !triggered.is_empty() {
             let e = solver.energies();
-            self.summary.kinetic_strain_ratio_first_trigger =
-                Some(if e.strain > 0.0 { e.kinetic / e.strain } else { f64::INFINITY });
+            self.summary.kinetic_strain_ratio_first_trigger = Some(if e.strain > 0.0 {
+                e.kinetic / e.strain
+            } else {
+                f64::INFINITY
+            });
         }
         self.summary.solver_steps = solver.steps();
         self.summary.wall_s.solving += t0.elapsed().as_secs_f64();
@@ -469,7 +523,12 @@ impl Run<'_> {
 
     /// Choose direction: reads the stress field of the solver around each triggered tip;
     /// returns theta_P per tip (paper eqs. 3-5).
-    fn direction_step(&mut self, mesh: &Mesh, solver: &Solver, tips: &[(usize, f64)]) -> Result<Vec<Direction>> {
+    fn direction_step(
+        &mut self,
+        mesh: &Mesh,
+        solver: &Solver,
+        tips: &[(usize, f64)],
+    ) -> Result<Vec<Direction>> {
         let t0 = Instant::now();
         let values: Vec<[f64; 4]> = (0..mesh.triangles.len())
             .map(|e| {
@@ -493,15 +552,30 @@ impl Run<'_> {
     /// segment of length da per triggered tip, ended on the boundary when it would reach
     /// it) and the increment records of `path.json`. Returns, per crack, the length added
     /// at its first point (arc lengths along that crack shift by it).
-    fn advance_step(&mut self, k: usize, solver: &Solver, mesh: &Mesh, tips: &[(usize, f64)], dirs: &[Direction]) -> Result<Vec<f64>> {
+    fn advance_step(
+        &mut self,
+        k: usize,
+        solver: &Solver,
+        mesh: &Mesh,
+        tips: &[(usize, f64)],
+        dirs: &[Direction],
+    ) -> Result<Advanced> {
         let case = self.case;
         let (load_u, load_f) = load_point(case, solver);
         let mut shifts = vec![0.0; self.geometry.cracks.len()];
         for (&(i, value), d) in tips.iter().zip(dirs) {
             let tip = mesh.tips[i];
             let heading = tip.direction[1].atan2(tip.direction[0]) + d.theta_p_deg.to_radians();
-            let step = advance_tip(case, &self.geometry, tip.crack, tip.at_end, heading)
-                .map_err(|message| Error::Propagation { increment: self.summary.increments, message })?;
+            let step = match advance_tip(case, &self.geometry, tip.crack, tip.at_end, heading) {
+                Ok(step) => step,
+                Err(message) => {
+                    if self.opts.progress {
+                        eprintln!("stop: {message}");
+                    }
+                    self.write_path()?;
+                    return Ok(Advanced::WouldMerge(message));
+                }
+            };
             let crack = &mut self.geometry.cracks[tip.crack];
             if tip.at_end {
                 crack.points.push(step.point);
@@ -551,7 +625,7 @@ impl Run<'_> {
             self.path.increments.push(rec);
         }
         self.write_path()?;
-        Ok(shifts)
+        Ok(Advanced::Geometry(shifts))
     }
 
     /// Write: reads the solver state at the trigger; writes `iter_kkk/fields.vtu`, the PVD
@@ -560,7 +634,11 @@ impl Run<'_> {
         let t0 = Instant::now();
         let mesh = &meshed.mesh;
         let mut vtu = Vtu::from_mesh(mesh);
-        let pairs2 = |f: &[f64]| f.chunks_exact(2).map(|c| [c[0], c[1]]).collect::<Vec<[f64; 2]>>();
+        let pairs2 = |f: &[f64]| {
+            f.chunks_exact(2)
+                .map(|c| [c[0], c[1]])
+                .collect::<Vec<[f64; 2]>>()
+        };
         vtu.add_point_vector("displacement", &pairs2(solver.displacement()))?;
         vtu.add_point_vector("velocity", &pairs2(solver.velocity()))?;
         let n = mesh.triangles.len();
@@ -572,11 +650,16 @@ impl Run<'_> {
         }
         vtu.add_triangle_array("stress_xx_yy_xy", 3, &stress)?;
         vtu.add_triangle_scalar("strain_energy_density", &sed)?;
-        let damage: Vec<f64> = solver.cohesive_damage().iter().map(|d| if d.is_finite() { *d } else { 0.0 }).collect();
+        let damage: Vec<f64> = solver
+            .cohesive_damage()
+            .iter()
+            .map(|d| if d.is_finite() { *d } else { 0.0 })
+            .collect();
         vtu.add_pair_scalar("damage", &damage)?;
         let file = meshed.dir.join("fields.vtu");
         vtu.write(&file)?;
-        self.pvd.push((solver.time(), format!("iter_{k:03}/fields.vtu")));
+        self.pvd
+            .push((solver.time(), format!("iter_{k:03}/fields.vtu")));
         output::write_pvd(&self.out.join("series.pvd"), &self.pvd)?;
         self.write_path()?;
         self.summary.wall_s.output += t0.elapsed().as_secs_f64();
@@ -596,7 +679,10 @@ impl Run<'_> {
             .geometry
             .cracks
             .iter()
-            .map(|c| PathCrack { points: c.points.clone(), cohesive: c.cohesive.clone() })
+            .map(|c| PathCrack {
+                points: c.points.clone(),
+                cohesive: c.cohesive.clone(),
+            })
             .collect();
         output::write_json(&self.out.join("path.json"), &self.path)
     }
@@ -609,6 +695,13 @@ impl Run<'_> {
         self.write_path()?;
         output::write_json(&self.out.join("summary.json"), &self.summary)
     }
+}
+
+enum Advanced {
+    /// Per crack: the length added at its first point.
+    Geometry(Vec<f64>),
+    /// An increment would meet a crack; the message says where.
+    WouldMerge(String),
 }
 
 enum SolveEnd {
@@ -636,15 +729,31 @@ pub struct TipStep {
 /// boundary or a hole, or end closer than [`CUT_MARGIN`] x size_tip to one, it ends on that
 /// boundary instead: the body is cut there. Meeting another crack (or this crack's own
 /// earlier segments) is an error: merging cracks is not supported.
-pub fn advance_tip(case: &Case, g: &Geometry, crack: usize, at_end: bool, heading: f64) -> std::result::Result<TipStep, String> {
+pub fn advance_tip(
+    case: &Case,
+    g: &Geometry,
+    crack: usize,
+    at_end: bool,
+    heading: f64,
+) -> std::result::Result<TipStep, String> {
     let c = &g.cracks[crack];
-    let tip = if at_end { c.points[c.points.len() - 1] } else { c.points[0] };
+    let tip = if at_end {
+        c.points[c.points.len() - 1]
+    } else {
+        c.points[0]
+    };
     let da = case.propagation.increment_length;
     let margin = CUT_MARGIN * case.mesh.size_tip;
     let dir = [heading.cos(), heading.sin()];
-    let reach = [tip[0] + (da + margin) * dir[0], tip[1] + (da + margin) * dir[1]];
+    let reach = [
+        tip[0] + (da + margin) * dir[0],
+        tip[1] + (da + margin) * dir[1],
+    ];
     if let Some(hit) = geometry::first_boundary_hit(&g.outer, &g.holes, tip, reach) {
-        return Ok(TipStep { point: hit.point, cut: true });
+        return Ok(TipStep {
+            point: hit.point,
+            cut: true,
+        });
     }
     let point = [tip[0] + da * dir[0], tip[1] + da * dir[1]];
     for (j, other) in g.cracks.iter().enumerate() {
@@ -681,7 +790,10 @@ pub fn advance_tip(case: &Case, g: &Geometry, crack: usize, at_end: bool, headin
             crate::case::Hole::Circle { center, radius } => {
                 let d = dist(point, *center);
                 if d - radius < margin && d > 0.0 {
-                    let q = [center[0] + (point[0] - center[0]) * radius / d, center[1] + (point[1] - center[1]) * radius / d];
+                    let q = [
+                        center[0] + (point[0] - center[0]) * radius / d,
+                        center[1] + (point[1] - center[1]) * radius / d,
+                    ];
                     if nearest.map_or(true, |(bd, _)| d - radius < bd) {
                         nearest = Some((d - radius, q));
                     }
@@ -690,7 +802,10 @@ pub fn advance_tip(case: &Case, g: &Geometry, crack: usize, at_end: bool, headin
         }
     }
     if let Some((_, q)) = nearest {
-        return Ok(TipStep { point: q, cut: true });
+        return Ok(TipStep {
+            point: q,
+            cut: true,
+        });
     }
     Ok(TipStep { point, cut: false })
 }
@@ -698,6 +813,10 @@ pub fn advance_tip(case: &Case, g: &Geometry, crack: usize, at_end: bool, headin
 /// An increment that would end closer than this many tip sizes to a free boundary ends on
 /// it (the geometry checks refuse a tip within one tip size of a line) \[-\].
 pub const CUT_MARGIN: f64 = 1.5;
+
+/// The balance error is tracked once the external work exceeds this fraction of the largest
+/// external work seen so far (before that it is a ratio of round-off terms) \[-\].
+pub const BALANCE_FLOOR: f64 = 0.05;
 
 /// The trigger is checked every this many solver steps (the tip patch only; at quasi-static
 /// loading rates the load changes by a negligible amount in that many steps).
@@ -714,7 +833,9 @@ struct Previous {
 
 /// The cohesive pair that ends at the tip node, if any.
 fn tip_pair(mesh: &Mesh, tip_node: u32) -> Option<usize> {
-    mesh.pairs.iter().position(|p| p.cohesive && (p.nodes[1] == tip_node || p.nodes[0] == tip_node))
+    mesh.pairs
+        .iter()
+        .position(|p| p.cohesive && (p.nodes[1] == tip_node || p.nodes[0] == tip_node))
 }
 
 /// Have all cohesive elements failed (or are there none)?
@@ -730,7 +851,13 @@ fn all_failed(s: &Solver, _mesh: &Mesh) -> bool {
 fn load_point(case: &Case, solver: &Solver) -> (f64, f64) {
     use crate::case::Load;
     for l in &case.loads {
-        if let Load::Displacement { boundary, component, velocity, ramp_time } = l {
+        if let Load::Displacement {
+            boundary,
+            component,
+            velocity,
+            ramp_time,
+        } = l
+        {
             let u = velocity * crate::case::ramp_displacement(solver.time(), *ramp_time);
             let f = solver
                 .reactions()
@@ -755,7 +882,13 @@ struct HistoryRow {
 impl HistoryRow {
     fn sample(case: &Case, s: &Solver, crack_length: f64) -> HistoryRow {
         let (u, f) = load_point(case, s);
-        HistoryRow { time: s.time(), load_displacement: u, load_force: f, energies: s.energies(), crack_length }
+        HistoryRow {
+            time: s.time(),
+            load_displacement: u,
+            load_force: f,
+            energies: s.energies(),
+            crack_length,
+        }
     }
 }
 
@@ -769,7 +902,11 @@ struct History {
 impl History {
     fn create(path: &Path) -> Result<History> {
         let f = std::fs::File::create(path).map_err(|e| Error::io(path, "cannot create", e))?;
-        let mut h = History { path: path.to_path_buf(), file: std::io::BufWriter::new(f), next_time: 0.0 };
+        let mut h = History {
+            path: path.to_path_buf(),
+            file: std::io::BufWriter::new(f),
+            next_time: 0.0,
+        };
         writeln!(
             h.file,
             "time_s,load_displacement_m,load_force_n,external_work_j,strain_energy_j,kinetic_energy_j,cohesive_dissipated_j,damping_work_j,energy_balance_error,crack_length_m"
@@ -783,7 +920,16 @@ impl History {
         writeln!(
             self.file,
             "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
-            r.time, r.load_displacement, r.load_force, e.external_work, e.strain, e.kinetic, e.cohesive_dissipated, e.damping_work, e.balance_error, r.crack_length
+            r.time,
+            r.load_displacement,
+            r.load_force,
+            e.external_work,
+            e.strain,
+            e.kinetic,
+            e.cohesive_dissipated,
+            e.damping_work,
+            e.balance_error,
+            r.crack_length
         )
         .map_err(|e| Error::io(&self.path, "cannot write", e))?;
         self.next_time = r.time + interval;
@@ -791,6 +937,8 @@ impl History {
     }
 
     fn flush(&mut self) -> Result<()> {
-        self.file.flush().map_err(|e| Error::io(&self.path, "cannot write", e))
+        self.file
+            .flush()
+            .map_err(|e| Error::io(&self.path, "cannot write", e))
     }
 }

@@ -257,6 +257,7 @@ pub fn rectangle_case(
             ring_radii: vec![h, 2.0 * h, 3.0 * h],
             angle_step_rad: 0.5f64.to_radians(),
             trigger: Trigger::Stress(cohesive.strength),
+            trigger_radius: 1.0,
             max_increments: 200,
             on_cut: OnCut::RunUntilFailed,
         },
