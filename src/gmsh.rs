@@ -13,8 +13,8 @@
 //! - every crack segment is one straight `Line`, embedded with `Line{..} In Surface{1}`; a
 //!   mouth is the loop vertex itself;
 //! - sizes come only from fields: a Distance field on the tips and a Threshold
-//!   (size_tip -> size_far between DistMin = min(4 h_tip, tip_radius / 2) and tip_radius:
-//!   a plateau of h_tip around the tip. Measured edges at the tip (all edges of the tip's
+//!   (size_tip -> size_far between DistMin = [`tip_plateau`] and tip_radius:
+//!   a plateau of h_tip around the tip that holds the direction criterion's sampling rings. Measured edges at the tip (all edges of the tip's
 //!   triangles): beam h_tip 0.7 mm: 0.55-0.77 mm, gelatin 0.05 mm: 0.048-0.049 mm, the
 //!   20-segment kinked crack 0.4 mm: 0.35-0.40 mm; with DistMin = 2 h_tip the spread was
 //!   wider (0.57-0.83, 0.040-0.050, 0.34-0.49)),
@@ -251,6 +251,16 @@ fn list(tags: &[usize]) -> String {
 
 /// Which end of a crack: (name in physical groups, is it the start).
 const ENDS: [(&str, bool); 2] = [("start", true), ("end", false)];
+
+/// Radius of the region of uniform size h_tip around a tip \[m\]: at least 4 h_tip, and
+/// 1.2 x the outermost sampling ring, so that the rings of the direction criterion lie in
+/// elements of the tip size (the ring angles lose accuracy as r / h_local falls: measured
+/// in tests/direction_williams_field.rs); at most half of tip_radius.
+pub fn tip_plateau(case: &Case) -> f64 {
+    let ms = &case.mesh;
+    let outer_ring = case.propagation.ring_radii.iter().copied().fold(case.propagation.trigger_radius, f64::max);
+    (4.0 * ms.size_tip).max(1.2 * outer_ring).min(0.5 * ms.tip_radius)
+}
 
 /// Write the `.geo` text for `geometry` with the mesh settings and boundary pieces of
 /// `case`; the script ends with `Mesh 2; Save "<msh_name>";` (a relative name resolves
@@ -635,7 +645,7 @@ pub fn write_geo(case: &Case, geometry: &Geometry, msh_name: &str) -> Result<Str
             2,
             1,
             [ms.size_tip, ms.size_far],
-            [(4.0 * ms.size_tip).min(0.5 * ms.tip_radius), ms.tip_radius],
+            [tip_plateau(case), ms.tip_radius],
         );
         fields.push(2);
     }
