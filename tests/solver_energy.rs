@@ -93,3 +93,34 @@ fn step_above_the_stability_limit_is_stopped_with_the_stability_error() {
     // it was caught early, before the state became garbage
     assert!(s.time() < 2.0 * period, "caught only at t = {}", s.time());
 }
+
+#[test]
+fn dense_cohesive_interfaces_are_stable_at_the_default_safety_factor() {
+    // interfaces every second cell column: the interface nodes carry two cohesive
+    // elements each (above and below) plus the contact penalty; the step estimate must
+    // gather that stiffness per node
+    let (l, h) = (0.3, 0.1);
+    let mut spec = RectSpec::new(l, h, 30, 10);
+    spec.interfaces = (1..15).map(|k| 2 * k).collect();
+    let m = rectangle(&spec);
+    let c = case(
+        l,
+        h,
+        0.01,
+        linear(1e10, 0.3, 1000.0),
+        law(1e6, 100.0, 0.01, 1.0, 10.0),
+        vec![fixed("left", &[X, Y])],
+        |_| {},
+    );
+    let mut s = Solver::new(&m, &c).unwrap();
+    assert!(s.stable_step().dt_cohesive.is_some());
+    // a smooth initial velocity, small enough to stay elastic
+    set_initial(&mut s, &m.nodes, |_| [0.0; 2], |p| [0.0, 0.01 * (p[0] / l)]);
+    let mut worst: f64 = 0.0;
+    for _ in 0..3000 {
+        s.step().unwrap();
+        worst = worst.max(s.energies().balance_error);
+    }
+    assert!(s.cohesive_damage().iter().all(|&d| d == 0.0));
+    assert!(worst < 0.05, "energy balance error up to {worst}");
+}

@@ -152,23 +152,36 @@ impl Part {
 }
 
 /// Scatter the forces of one triangle: f_1, f_2 and f_0 = -(f_1 + f_2).
+///
+/// Indexing is unchecked in the two hot kernels (the bounds checks cost about 15 % of
+/// the element pass). Safety: `Solver::new` checks every node index of every triangle
+/// against the node count (u has 2 n entries), and builds each part's buffer over the
+/// dof range of all nodes of its triangles, so `i[a] + 1 < f.len()` for the local
+/// indices computed by `grad_s`; debug builds assert it.
 #[inline(always)]
 fn scatter(f: &mut [f64], i: [usize; 3], f1: [f64; 2], f2: [f64; 2]) {
-    f[i[1]] += f1[0];
-    f[i[1] + 1] += f1[1];
-    f[i[2]] += f2[0];
-    f[i[2] + 1] += f2[1];
-    f[i[0]] -= f1[0] + f2[0];
-    f[i[0] + 1] -= f1[1] + f2[1];
+    debug_assert!(i.iter().all(|&k| k + 1 < f.len()));
+    // SAFETY: see above.
+    unsafe {
+        *f.get_unchecked_mut(i[1]) += f1[0];
+        *f.get_unchecked_mut(i[1] + 1) += f1[1];
+        *f.get_unchecked_mut(i[2]) += f2[0];
+        *f.get_unchecked_mut(i[2] + 1) += f2[1];
+        *f.get_unchecked_mut(i[0]) -= f1[0] + f2[0];
+        *f.get_unchecked_mut(i[0] + 1) -= f1[1] + f2[1];
+    }
 }
 
 /// Scaled displacement gradient H_s (row-major) of one triangle and the local dof indices.
 #[inline(always)]
 fn grad_s(c: &[u32; 3], g: &TriGeo, u: &[f64], lo: usize) -> ([f64; 4], [usize; 3]) {
     let (i0, i1, i2) = (2 * c[0] as usize, 2 * c[1] as usize, 2 * c[2] as usize);
-    let (u0x, u0y) = (u[i0], u[i0 + 1]);
-    let (d1x, d1y) = (u[i1] - u0x, u[i1 + 1] - u0y);
-    let (d2x, d2y) = (u[i2] - u0x, u[i2 + 1] - u0y);
+    debug_assert!(i0.max(i1).max(i2) + 1 < u.len() && i0.min(i1).min(i2) >= lo);
+    // SAFETY: node indices were checked against the node count in `Solver::new`.
+    let at = |k: usize| unsafe { *u.get_unchecked(k) };
+    let (u0x, u0y) = (at(i0), at(i0 + 1));
+    let (d1x, d1y) = (at(i1) - u0x, at(i1 + 1) - u0y);
+    let (d2x, d2y) = (at(i2) - u0x, at(i2 + 1) - u0y);
     let g = &g.g;
     (
         [
@@ -420,21 +433,32 @@ struct Corr<'a> {
 }
 
 impl Corr<'_> {
+    /// Node by node (segments start and end on node boundaries); two accumulators per sum
+    /// break the floating-point add dependency chain.
     #[inline(always)]
     fn run(&mut self, s: &Segment, fv: impl Fn(usize) -> f64) {
-        let (mut ke2, mut dp2) = (0.0, 0.0);
-        for i in s.start..s.end {
+        let (mut ke, mut dp) = ([0.0; 2], [0.0; 2]);
+        let (hdt, alpha) = (self.hdt, self.alpha);
+        let mut odd = 0;
+        let mut i = s.start;
+        while i < s.end {
             let li = i - self.c0;
             let n = i >> 1;
-            let vh = self.v[li];
-            let ai = -fv(i) * self.inv_mass[n] - self.alpha * vh;
-            let vn = vh + self.hdt * ai;
-            self.a[li] = ai;
-            self.v[li] = vn;
-            ke2 += self.mass[n] * vn * vn;
-            dp2 += self.mass[n] * vh * vh;
+            let (m, im) = (self.mass[n], self.inv_mass[n]);
+            let (vx, vy) = (self.v[li], self.v[li + 1]);
+            let ax = -fv(i) * im - alpha * vx;
+            let ay = -fv(i + 1) * im - alpha * vy;
+            let (wx, wy) = (vx + hdt * ax, vy + hdt * ay);
+            self.a[li] = ax;
+            self.a[li + 1] = ay;
+            self.v[li] = wx;
+            self.v[li + 1] = wy;
+            ke[odd] += m * (wx * wx + wy * wy);
+            dp[odd] += m * (vx * vx + vy * vy);
+            odd ^= 1;
+            i += 2;
         }
-        self.ke2 += ke2;
-        self.dp2 += dp2;
+        self.ke2 += ke[0] + ke[1];
+        self.dp2 += dp[0] + dp[1];
     }
 }

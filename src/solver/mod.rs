@@ -51,9 +51,10 @@ pub struct StableStep {
     pub dt_bulk: f64,
     /// Triangle (mesh index) that sets `dt_bulk`.
     pub bulk_element: usize,
-    /// min over cohesive node pairs of 2 / omega, omega^2 = k (1/m_minus + 1/m_plus),
-    /// k = max(1, contact_factor) K_0 w (w = tributary length x thickness) \[s\]; `None`
-    /// without cohesive elements.
+    /// min over cohesive node pairs of 2 / omega, omega^2 = k (1/m_minus + 1/m_plus), the
+    /// two-mass spring, with k = sum over the cohesive elements at the node of
+    /// max(1, contact_factor, beta^2) K_0 w (w = tributary length x thickness) \[s\];
+    /// `None` without cohesive elements.
     pub dt_cohesive: Option<f64>,
     /// Pair (mesh index) that sets `dt_cohesive`.
     pub cohesive_pair: Option<usize>,
@@ -360,7 +361,19 @@ impl Solver {
             .collect();
         // --- cohesive elements
         let law = Bilinear::new(&case.cohesive);
-        let k_pen = law.k0 * case.cohesive.contact_factor.max(1.0);
+        // stiffest cohesive spring per unit area: contact (normal) or beta^2 K_0 (shear)
+        let k_pen = law.k0 * case.cohesive.contact_factor.max(law.beta2).max(1.0);
+        // spring stiffness gathered at each node from all its cohesive elements [N/m]
+        let mut k_node = vec![0.0; n];
+        for pr in mesh.pairs.iter().filter(|p| p.cohesive) {
+            if pr.nodes.iter().all(|&i| (i as usize) < n) {
+                let [a, b] = [pr.nodes[0] as usize, pr.nodes[1] as usize].map(|i| mesh.nodes[i]);
+                let w = 0.5 * ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt() * t;
+                for &i in &pr.nodes {
+                    k_node[i as usize] += k_pen * w;
+                }
+            }
+        }
         let mut coh_loc = vec![None; mesh.pairs.len()];
         let (mut dt_coh, mut coh_pair) = (f64::INFINITY, None);
         for (ip, pr) in mesh.pairs.iter().enumerate() {
@@ -382,9 +395,11 @@ impl Solver {
             }
             let w = 0.5 * l * t;
             for k in 0..2 {
-                let (mm, mp) = (mass[pr.nodes[k] as usize], mass[pr.nodes[2 + k] as usize]);
+                let (im, ip_) = (pr.nodes[k] as usize, pr.nodes[2 + k] as usize);
+                let (mm, mp) = (mass[im], mass[ip_]);
                 if mm > 0.0 && mp > 0.0 {
-                    let omega = (k_pen * w * (1.0 / mm + 1.0 / mp)).sqrt();
+                    let kk = k_node[im].max(k_node[ip_]);
+                    let omega = (kk * (1.0 / mm + 1.0 / mp)).sqrt();
                     if 2.0 / omega < dt_coh {
                         dt_coh = 2.0 / omega;
                         coh_pair = Some(ip);
