@@ -27,15 +27,20 @@ use crate::cohesive::Bilinear;
 /// floating-point summation order, hence the result, is the same for any thread count.
 pub(crate) const N_PARTS: usize = 4;
 
-/// Per-triangle geometry, see the module docs.
+/// Per-triangle scaled gradients, see the module docs: s grad N_1, s grad N_2,
+/// `[N1_X, N1_Y, N2_X, N2_Y]` \[m^0.5\]. All the linear kernel streams (32 bytes).
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C)]
 pub(crate) struct TriGeo {
-    /// s grad N_1, s grad N_2 \[m^0\]: `[N1_X, N1_Y, N2_X, N2_Y]` scaled by s.
     pub g: [f64; 4],
-    /// s = sqrt(A t) \[m^1.5\].
+}
+
+/// Per-triangle scale, kept apart from [`TriGeo`] so the linear kernel does not stream it:
+/// s = sqrt(A t) \[m^1.5\] and 1 / s.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
+pub(crate) struct TriScale {
     pub s: f64,
-    /// 1 / s.
     pub inv_s: f64,
 }
 
@@ -129,23 +134,28 @@ pub(crate) struct Kern {
 
 impl Part {
     /// Internal forces of the part at displacement `u` (flat, all dofs): zero the buffer,
-    /// triangles, then cohesive elements. Records min J and dissipated energy.
+    /// triangles, then cohesive elements. Records min J (always for neo-Hookean; for
+    /// linear elasticity only if `check_j`, else +inf) and the dissipated energy.
+    #[allow(clippy::too_many_arguments)]
     pub fn forces(
         &mut self,
         conn: &[[u32; 3]],
         geo: &[TriGeo],
+        sc: &[TriScale],
         x: &[f64],
         u: &[f64],
         k: &Kern,
         law: &Bilinear,
+        check_j: bool,
     ) {
         self.f.fill(0.0);
-        let conn = &conn[self.tri.clone()];
-        let geo = &geo[self.tri.clone()];
-        self.min_j = if k.neo_hookean {
-            tri_neo_hookean(&mut self.f, self.lo, conn, geo, u, k.lambda, k.mu)
-        } else {
-            tri_linear(&mut self.f, self.lo, conn, geo, u, k.lambda, k.mu)
+        let r = self.tri.clone();
+        let (conn, geo, sc) = (&conn[r.clone()], &geo[r.clone()], &sc[r]);
+        let (f, lo, l, m) = (&mut self.f, self.lo, k.lambda, k.mu);
+        self.min_j = match (k.neo_hookean, check_j) {
+            (true, _) => tri_neo_hookean(f, lo, conn, geo, sc, u, l, m),
+            (false, true) => tri_linear::<true>(f, lo, conn, geo, sc, u, l, m),
+            (false, false) => tri_linear::<false>(f, lo, conn, geo, sc, u, l, m),
         };
         self.dissipated = cohesive_forces(&mut self.f, self.lo, &mut self.coh, x, u, law);
     }
@@ -194,27 +204,32 @@ fn grad_s(c: &[u32; 3], g: &TriGeo, u: &[f64], lo: usize) -> ([f64; 4], [usize; 
     )
 }
 
-/// Linear elastic T3 forces; returns min over the elements of s^2 det(I + H) (the sign of
-/// J, for the inversion check).
-fn tri_linear(
+/// Linear elastic T3 forces; with `CHECK`, returns min over the elements of
+/// s^2 det(I + H) (the sign of J, for the inversion check), else +inf.
+#[allow(clippy::too_many_arguments)]
+fn tri_linear<const CHECK: bool>(
     f: &mut [f64],
     lo: usize,
     conn: &[[u32; 3]],
     geo: &[TriGeo],
+    sc: &[TriScale],
     u: &[f64],
     lambda: f64,
     mu: f64,
 ) -> f64 {
     let two_mu = 2.0 * mu;
     let mut min_j = f64::INFINITY;
-    for (c, g) in conn.iter().zip(geo) {
+    for (e, (c, g)) in conn.iter().zip(geo).enumerate() {
         let ([h00, h01, h10, h11], i) = grad_s(c, g, u, lo);
         let tr = lambda * (h00 + h11);
         let sxx = tr + two_mu * h00;
         let syy = tr + two_mu * h11;
         let sxy = mu * (h01 + h10);
-        let j = (g.s + h00) * (g.s + h11) - h01 * h10;
-        min_j = if j < min_j { j } else { min_j };
+        if CHECK {
+            let s = sc[e].s;
+            let j = (s + h00) * (s + h11) - h01 * h10;
+            min_j = if j < min_j { j } else { min_j };
+        }
         let gg = &g.g;
         scatter(
             f,
@@ -227,25 +242,27 @@ fn tri_linear(
 }
 
 /// Neo-Hookean T3 forces (total Lagrangian); returns min J.
+#[allow(clippy::too_many_arguments)]
 fn tri_neo_hookean(
     f: &mut [f64],
     lo: usize,
     conn: &[[u32; 3]],
     geo: &[TriGeo],
+    sc: &[TriScale],
     u: &[f64],
     lambda: f64,
     mu: f64,
 ) -> f64 {
     let mut min_j = f64::INFINITY;
-    for (c, g) in conn.iter().zip(geo) {
+    for ((c, g), sc) in conn.iter().zip(geo).zip(sc) {
         let ([h00, h01, h10, h11], i) = grad_s(c, g, u, lo);
-        let r = g.inv_s;
+        let r = sc.inv_s;
         let (f00, f01, f10, f11) = (1.0 + r * h00, r * h01, r * h10, 1.0 + r * h11);
         let j = f00 * f11 - f01 * f10;
         min_j = if j < min_j { j } else { min_j };
         // s P = s [mu F + c cof(F)], c = (lambda ln J - mu) / J
-        let cc = g.s * (lambda * j.ln() - mu) / j;
-        let ms = g.s * mu;
+        let cc = sc.s * (lambda * j.ln() - mu) / j;
+        let ms = sc.s * mu;
         let p00 = ms * f00 + cc * f11;
         let p01 = ms * f01 - cc * f10;
         let p10 = ms * f10 - cc * f01;

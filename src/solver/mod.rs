@@ -41,7 +41,10 @@ use crate::cohesive::Bilinear;
 use crate::element::T3;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
-use kernel::{CohElem, Kern, Part, Segment, TriGeo, N_PARTS};
+use kernel::{CohElem, Kern, Part, Segment, TriGeo, TriScale, N_PARTS};
+
+/// Steps between two inversion checks of the linear elastic kernel.
+pub const LINEAR_J_CHECK_EVERY: u64 = 8;
 
 /// How the step was chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -222,6 +225,7 @@ pub struct Solver {
     /// Triangles in solver order (sorted by lowest node).
     conn: Vec<[u32; 3]>,
     geo: Vec<TriGeo>,
+    sc: Vec<TriScale>,
     /// Mesh triangle index -> solver position.
     tri_pos: Vec<u32>,
     parts: Vec<Part>,
@@ -293,6 +297,7 @@ impl Solver {
         let mut tri_pos = vec![0u32; order.len()];
         let mut conn = Vec::with_capacity(order.len());
         let mut geo = Vec::with_capacity(order.len());
+        let mut sc = Vec::with_capacity(order.len());
         let mut mass = vec![0.0; n];
         let (mut dt_bulk, mut bulk_element) = (f64::INFINITY, 0);
         for (k, &e) in order.iter().enumerate() {
@@ -318,9 +323,8 @@ impl Solver {
                     s * t3.grad[2][0],
                     s * t3.grad[2][1],
                 ],
-                s,
-                inv_s: 1.0 / s,
             });
+            sc.push(TriScale { s, inv_s: 1.0 / s });
             conn.push(c);
             tri_pos[e as usize] = k as u32;
             for &i in &c {
@@ -572,6 +576,7 @@ impl Solver {
             inv_mass,
             conn,
             geo,
+            sc,
             tri_pos,
             parts,
             segs,
@@ -689,7 +694,7 @@ impl Solver {
             .flat_map(|p| p.coh.iter().map(|c| c.dmax))
             .collect();
         let counters = self.counters;
-        self.forces(false)?;
+        self.forces(false, true)?;
         self.counters = counters;
         // the refresh evaluates forces but must not advance the history
         let mut it = saved.into_iter();
@@ -736,10 +741,17 @@ impl Solver {
     }
 
     /// Element pass: internal forces of all parts at the current u. Checks J > 0.
-    fn forces(&mut self, parallel: bool) -> Result<()> {
-        let (conn, geo, x, u, k, law) = (
+    ///
+    /// The linear kernel checks J every [`LINEAR_J_CHECK_EVERY`] steps (and on every
+    /// refresh): a small-strain element does not produce NaN when it inverts, the
+    /// displacement grows smoothly, so a check every few steps finds it a few steps later
+    /// at a quarter less memory traffic. The neo-Hookean kernel checks every step (ln J).
+    fn forces(&mut self, parallel: bool, always_check: bool) -> Result<()> {
+        let check = always_check || self.step % LINEAR_J_CHECK_EVERY == 0;
+        let (conn, geo, sc, x, u, k, law) = (
             &self.conn[..],
             &self.geo[..],
+            &self.sc[..],
             &self.x[..],
             &self.u[..],
             &self.kern,
@@ -748,10 +760,10 @@ impl Solver {
         if parallel {
             self.parts
                 .par_iter_mut()
-                .for_each(|p| p.forces(conn, geo, x, u, k, law));
+                .for_each(|p| p.forces(conn, geo, sc, x, u, k, law, check));
         } else {
             for p in self.parts.iter_mut() {
-                p.forces(conn, geo, x, u, k, law);
+                p.forces(conn, geo, sc, x, u, k, law, check);
             }
         }
         let mut min_j = f64::INFINITY;
@@ -809,7 +821,7 @@ impl Solver {
         let u = &self.u;
         let (d1x, d1y) = (u[i1] - u[i0], u[i1 + 1] - u[i0 + 1]);
         let (d2x, d2y) = (u[i2] - u[i0], u[i2 + 1] - u[i0 + 1]);
-        let r = g.inv_s;
+        let r = self.sc[k].inv_s;
         [
             r * (d1x * g.g[0] + d2x * g.g[2]),
             r * (d1x * g.g[1] + d2x * g.g[3]),
@@ -858,7 +870,7 @@ impl Solver {
         }
         self.time = t1;
         self.step += 1;
-        self.forces(par)?;
+        self.forces(par, false)?;
         // corrector
         let (parts, segs, mass, inv_mass, alpha) = (
             &self.parts[..],
@@ -1077,7 +1089,7 @@ impl Solver {
     /// elements): call it at output steps, not every step.
     pub fn energies(&self) -> Energies {
         let strain: f64 = (0..self.conn.len())
-            .map(|k| self.sed_at(k) * self.geo[k].s * self.geo[k].s)
+            .map(|k| self.sed_at(k) * self.sc[k].s * self.sc[k].s)
             .sum();
         let mut cohesive_elastic = 0.0;
         for p in &self.parts {
@@ -1232,6 +1244,7 @@ impl Solver {
                 + self.inv_mass.capacity());
         b += self.conn.capacity() * size_of::<[u32; 3]>();
         b += self.geo.capacity() * size_of::<TriGeo>();
+        b += self.sc.capacity() * size_of::<TriScale>();
         b += self.tri_pos.capacity() * 4;
         for p in &self.parts {
             b += p.f.capacity() * f + p.coh.capacity() * size_of::<CohElem>();
