@@ -282,7 +282,7 @@ pub fn solver_command(args: &SolverBenchArgs) -> Result<()> {
     let s0 = &runs[0].solver;
     let st = s0.stable_step();
     println!(
-        "dt = {:.4e} s (safety {} x critical {:.4e} s; bulk {:.4e} s at triangle {}, cohesive {})",
+        "dt = {:.4e} s (safety {} x critical {:.4e} s; bulk {:.4e} s at triangle {}, cohesive {}; mass scaling {}, damping {} 1/s)",
         st.dt,
         st.safety_factor,
         st.dt_critical,
@@ -290,7 +290,9 @@ pub fn solver_command(args: &SolverBenchArgs) -> Result<()> {
         st.bulk_element,
         st.dt_cohesive
             .map(|d| format!("{d:.4e} s"))
-            .unwrap_or_else(|| "none".into())
+            .unwrap_or_else(|| "none".into()),
+        st.mass_scaling,
+        st.damping
     );
     // warm-up, then interleaved repetitions
     for r in runs.iter_mut() {

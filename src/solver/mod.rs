@@ -68,6 +68,10 @@ pub struct StableStep {
     pub safety_factor: f64,
     /// The step used, safety_factor x dt_critical \[s\].
     pub dt: f64,
+    /// Mass scaling applied to rho (1 = none) \[-\]: it lengthens dt by its square root.
+    pub mass_scaling: f64,
+    /// Mass-proportional damping alpha (C = alpha M) \[1/s\].
+    pub damping: f64,
 }
 
 /// Energy counters that are accumulated over time (they carry across a remesh).
@@ -451,6 +455,8 @@ impl Solver {
             dt_critical,
             safety_factor: case.solver.safety_factor,
             dt: case.solver.safety_factor * dt_critical,
+            mass_scaling: case.solver.mass_scaling,
+            damping: case.solver.damping,
         };
         // --- loads
         let mut prog: Vec<Option<Prog>> = vec![None; nd];
