@@ -27,15 +27,20 @@ use crate::cohesive::Bilinear;
 /// floating-point summation order, hence the result, is the same for any thread count.
 pub(crate) const N_PARTS: usize = 4;
 
-/// Per-triangle geometry, see the module docs.
+/// Per-triangle scaled gradients, see the module docs: s grad N_1, s grad N_2,
+/// `[N1_X, N1_Y, N2_X, N2_Y]` \[m^0.5\]. All the linear kernel streams (32 bytes).
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C)]
 pub(crate) struct TriGeo {
-    /// s grad N_1, s grad N_2 \[m^0\]: `[N1_X, N1_Y, N2_X, N2_Y]` scaled by s.
     pub g: [f64; 4],
-    /// s = sqrt(A t) \[m^1.5\].
+}
+
+/// Per-triangle scale, kept apart from [`TriGeo`] so the linear kernel does not stream it:
+/// s = sqrt(A t) \[m^1.5\] and 1 / s.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
+pub(crate) struct TriScale {
     pub s: f64,
-    /// 1 / s.
     pub inv_s: f64,
 }
 
@@ -129,46 +134,64 @@ pub(crate) struct Kern {
 
 impl Part {
     /// Internal forces of the part at displacement `u` (flat, all dofs): zero the buffer,
-    /// triangles, then cohesive elements. Records min J and dissipated energy.
+    /// triangles, then cohesive elements. Records min J (always for neo-Hookean; for
+    /// linear elasticity only if `check_j`, else +inf) and the dissipated energy.
+    #[allow(clippy::too_many_arguments)]
     pub fn forces(
         &mut self,
         conn: &[[u32; 3]],
         geo: &[TriGeo],
+        sc: &[TriScale],
         x: &[f64],
         u: &[f64],
         k: &Kern,
         law: &Bilinear,
+        check_j: bool,
     ) {
         self.f.fill(0.0);
-        let conn = &conn[self.tri.clone()];
-        let geo = &geo[self.tri.clone()];
-        self.min_j = if k.neo_hookean {
-            tri_neo_hookean(&mut self.f, self.lo, conn, geo, u, k.lambda, k.mu)
-        } else {
-            tri_linear(&mut self.f, self.lo, conn, geo, u, k.lambda, k.mu)
+        let r = self.tri.clone();
+        let (conn, geo, sc) = (&conn[r.clone()], &geo[r.clone()], &sc[r]);
+        let (f, lo, l, m) = (&mut self.f, self.lo, k.lambda, k.mu);
+        self.min_j = match (k.neo_hookean, check_j) {
+            (true, _) => tri_neo_hookean(f, lo, conn, geo, sc, u, l, m),
+            (false, true) => tri_linear::<true>(f, lo, conn, geo, sc, u, l, m),
+            (false, false) => tri_linear::<false>(f, lo, conn, geo, sc, u, l, m),
         };
         self.dissipated = cohesive_forces(&mut self.f, self.lo, &mut self.coh, x, u, law);
     }
 }
 
 /// Scatter the forces of one triangle: f_1, f_2 and f_0 = -(f_1 + f_2).
+///
+/// Indexing is unchecked in the two hot kernels (the bounds checks cost about 15 % of
+/// the element pass). Safety: `Solver::new` checks every node index of every triangle
+/// against the node count (u has 2 n entries), and builds each part's buffer over the
+/// dof range of all nodes of its triangles, so `i[a] + 1 < f.len()` for the local
+/// indices computed by `grad_s`; debug builds assert it.
 #[inline(always)]
 fn scatter(f: &mut [f64], i: [usize; 3], f1: [f64; 2], f2: [f64; 2]) {
-    f[i[1]] += f1[0];
-    f[i[1] + 1] += f1[1];
-    f[i[2]] += f2[0];
-    f[i[2] + 1] += f2[1];
-    f[i[0]] -= f1[0] + f2[0];
-    f[i[0] + 1] -= f1[1] + f2[1];
+    debug_assert!(i.iter().all(|&k| k + 1 < f.len()));
+    // SAFETY: see above.
+    unsafe {
+        *f.get_unchecked_mut(i[1]) += f1[0];
+        *f.get_unchecked_mut(i[1] + 1) += f1[1];
+        *f.get_unchecked_mut(i[2]) += f2[0];
+        *f.get_unchecked_mut(i[2] + 1) += f2[1];
+        *f.get_unchecked_mut(i[0]) -= f1[0] + f2[0];
+        *f.get_unchecked_mut(i[0] + 1) -= f1[1] + f2[1];
+    }
 }
 
 /// Scaled displacement gradient H_s (row-major) of one triangle and the local dof indices.
 #[inline(always)]
 fn grad_s(c: &[u32; 3], g: &TriGeo, u: &[f64], lo: usize) -> ([f64; 4], [usize; 3]) {
     let (i0, i1, i2) = (2 * c[0] as usize, 2 * c[1] as usize, 2 * c[2] as usize);
-    let (u0x, u0y) = (u[i0], u[i0 + 1]);
-    let (d1x, d1y) = (u[i1] - u0x, u[i1 + 1] - u0y);
-    let (d2x, d2y) = (u[i2] - u0x, u[i2 + 1] - u0y);
+    debug_assert!(i0.max(i1).max(i2) + 1 < u.len() && i0.min(i1).min(i2) >= lo);
+    // SAFETY: node indices were checked against the node count in `Solver::new`.
+    let at = |k: usize| unsafe { *u.get_unchecked(k) };
+    let (u0x, u0y) = (at(i0), at(i0 + 1));
+    let (d1x, d1y) = (at(i1) - u0x, at(i1 + 1) - u0y);
+    let (d2x, d2y) = (at(i2) - u0x, at(i2 + 1) - u0y);
     let g = &g.g;
     (
         [
@@ -181,27 +204,32 @@ fn grad_s(c: &[u32; 3], g: &TriGeo, u: &[f64], lo: usize) -> ([f64; 4], [usize; 
     )
 }
 
-/// Linear elastic T3 forces; returns min over the elements of s^2 det(I + H) (the sign of
-/// J, for the inversion check).
-fn tri_linear(
+/// Linear elastic T3 forces; with `CHECK`, returns min over the elements of
+/// s^2 det(I + H) (the sign of J, for the inversion check), else +inf.
+#[allow(clippy::too_many_arguments)]
+fn tri_linear<const CHECK: bool>(
     f: &mut [f64],
     lo: usize,
     conn: &[[u32; 3]],
     geo: &[TriGeo],
+    sc: &[TriScale],
     u: &[f64],
     lambda: f64,
     mu: f64,
 ) -> f64 {
     let two_mu = 2.0 * mu;
     let mut min_j = f64::INFINITY;
-    for (c, g) in conn.iter().zip(geo) {
+    for (e, (c, g)) in conn.iter().zip(geo).enumerate() {
         let ([h00, h01, h10, h11], i) = grad_s(c, g, u, lo);
         let tr = lambda * (h00 + h11);
         let sxx = tr + two_mu * h00;
         let syy = tr + two_mu * h11;
         let sxy = mu * (h01 + h10);
-        let j = (g.s + h00) * (g.s + h11) - h01 * h10;
-        min_j = if j < min_j { j } else { min_j };
+        if CHECK {
+            let s = sc[e].s;
+            let j = (s + h00) * (s + h11) - h01 * h10;
+            min_j = if j < min_j { j } else { min_j };
+        }
         let gg = &g.g;
         scatter(
             f,
@@ -214,25 +242,27 @@ fn tri_linear(
 }
 
 /// Neo-Hookean T3 forces (total Lagrangian); returns min J.
+#[allow(clippy::too_many_arguments)]
 fn tri_neo_hookean(
     f: &mut [f64],
     lo: usize,
     conn: &[[u32; 3]],
     geo: &[TriGeo],
+    sc: &[TriScale],
     u: &[f64],
     lambda: f64,
     mu: f64,
 ) -> f64 {
     let mut min_j = f64::INFINITY;
-    for (c, g) in conn.iter().zip(geo) {
+    for ((c, g), sc) in conn.iter().zip(geo).zip(sc) {
         let ([h00, h01, h10, h11], i) = grad_s(c, g, u, lo);
-        let r = g.inv_s;
+        let r = sc.inv_s;
         let (f00, f01, f10, f11) = (1.0 + r * h00, r * h01, r * h10, 1.0 + r * h11);
         let j = f00 * f11 - f01 * f10;
         min_j = if j < min_j { j } else { min_j };
         // s P = s [mu F + c cof(F)], c = (lambda ln J - mu) / J
-        let cc = g.s * (lambda * j.ln() - mu) / j;
-        let ms = g.s * mu;
+        let cc = sc.s * (lambda * j.ln() - mu) / j;
+        let ms = sc.s * mu;
         let p00 = ms * f00 + cc * f11;
         let p01 = ms * f01 - cc * f10;
         let p10 = ms * f10 - cc * f01;
@@ -420,21 +450,32 @@ struct Corr<'a> {
 }
 
 impl Corr<'_> {
+    /// Node by node (segments start and end on node boundaries); two accumulators per sum
+    /// break the floating-point add dependency chain.
     #[inline(always)]
     fn run(&mut self, s: &Segment, fv: impl Fn(usize) -> f64) {
-        let (mut ke2, mut dp2) = (0.0, 0.0);
-        for i in s.start..s.end {
+        let (mut ke, mut dp) = ([0.0; 2], [0.0; 2]);
+        let (hdt, alpha) = (self.hdt, self.alpha);
+        let mut odd = 0;
+        let mut i = s.start;
+        while i < s.end {
             let li = i - self.c0;
             let n = i >> 1;
-            let vh = self.v[li];
-            let ai = -fv(i) * self.inv_mass[n] - self.alpha * vh;
-            let vn = vh + self.hdt * ai;
-            self.a[li] = ai;
-            self.v[li] = vn;
-            ke2 += self.mass[n] * vn * vn;
-            dp2 += self.mass[n] * vh * vh;
+            let (m, im) = (self.mass[n], self.inv_mass[n]);
+            let (vx, vy) = (self.v[li], self.v[li + 1]);
+            let ax = -fv(i) * im - alpha * vx;
+            let ay = -fv(i + 1) * im - alpha * vy;
+            let (wx, wy) = (vx + hdt * ax, vy + hdt * ay);
+            self.a[li] = ax;
+            self.a[li + 1] = ay;
+            self.v[li] = wx;
+            self.v[li + 1] = wy;
+            ke[odd] += m * (wx * wx + wy * wy);
+            dp[odd] += m * (vx * vx + vy * vy);
+            odd ^= 1;
+            i += 2;
         }
-        self.ke2 += ke2;
-        self.dp2 += dp2;
+        self.ke2 += ke[0] + ke[1];
+        self.dp2 += dp[0] + dp[1];
     }
 }

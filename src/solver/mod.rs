@@ -41,7 +41,10 @@ use crate::cohesive::Bilinear;
 use crate::element::T3;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
-use kernel::{CohElem, Kern, Part, Segment, TriGeo, N_PARTS};
+use kernel::{CohElem, Kern, Part, Segment, TriGeo, TriScale, N_PARTS};
+
+/// Steps between two inversion checks of the linear elastic kernel.
+pub const LINEAR_J_CHECK_EVERY: u64 = 8;
 
 /// How the step was chosen.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,9 +54,10 @@ pub struct StableStep {
     pub dt_bulk: f64,
     /// Triangle (mesh index) that sets `dt_bulk`.
     pub bulk_element: usize,
-    /// min over cohesive node pairs of 2 / omega, omega^2 = k (1/m_minus + 1/m_plus),
-    /// k = max(1, contact_factor) K_0 w (w = tributary length x thickness) \[s\]; `None`
-    /// without cohesive elements.
+    /// min over cohesive node pairs of 2 / omega, omega^2 = k (1/m_minus + 1/m_plus), the
+    /// two-mass spring, with k = sum over the cohesive elements at the node of
+    /// max(1, contact_factor, beta^2) K_0 w (w = tributary length x thickness) \[s\];
+    /// `None` without cohesive elements.
     pub dt_cohesive: Option<f64>,
     /// Pair (mesh index) that sets `dt_cohesive`.
     pub cohesive_pair: Option<usize>,
@@ -64,6 +68,10 @@ pub struct StableStep {
     pub safety_factor: f64,
     /// The step used, safety_factor x dt_critical \[s\].
     pub dt: f64,
+    /// Mass scaling applied to rho (1 = none) \[-\]: it lengthens dt by its square root.
+    pub mass_scaling: f64,
+    /// Mass-proportional damping alpha (C = alpha M) \[1/s\].
+    pub damping: f64,
 }
 
 /// Energy counters that are accumulated over time (they carry across a remesh).
@@ -221,6 +229,7 @@ pub struct Solver {
     /// Triangles in solver order (sorted by lowest node).
     conn: Vec<[u32; 3]>,
     geo: Vec<TriGeo>,
+    sc: Vec<TriScale>,
     /// Mesh triangle index -> solver position.
     tri_pos: Vec<u32>,
     parts: Vec<Part>,
@@ -292,6 +301,7 @@ impl Solver {
         let mut tri_pos = vec![0u32; order.len()];
         let mut conn = Vec::with_capacity(order.len());
         let mut geo = Vec::with_capacity(order.len());
+        let mut sc = Vec::with_capacity(order.len());
         let mut mass = vec![0.0; n];
         let (mut dt_bulk, mut bulk_element) = (f64::INFINITY, 0);
         for (k, &e) in order.iter().enumerate() {
@@ -317,9 +327,8 @@ impl Solver {
                     s * t3.grad[2][0],
                     s * t3.grad[2][1],
                 ],
-                s,
-                inv_s: 1.0 / s,
             });
+            sc.push(TriScale { s, inv_s: 1.0 / s });
             conn.push(c);
             tri_pos[e as usize] = k as u32;
             for &i in &c {
@@ -360,7 +369,19 @@ impl Solver {
             .collect();
         // --- cohesive elements
         let law = Bilinear::new(&case.cohesive);
-        let k_pen = law.k0 * case.cohesive.contact_factor.max(1.0);
+        // stiffest cohesive spring per unit area: contact (normal) or beta^2 K_0 (shear)
+        let k_pen = law.k0 * case.cohesive.contact_factor.max(law.beta2).max(1.0);
+        // spring stiffness gathered at each node from all its cohesive elements [N/m]
+        let mut k_node = vec![0.0; n];
+        for pr in mesh.pairs.iter().filter(|p| p.cohesive) {
+            if pr.nodes.iter().all(|&i| (i as usize) < n) {
+                let [a, b] = [pr.nodes[0] as usize, pr.nodes[1] as usize].map(|i| mesh.nodes[i]);
+                let w = 0.5 * ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt() * t;
+                for &i in &pr.nodes {
+                    k_node[i as usize] += k_pen * w;
+                }
+            }
+        }
         let mut coh_loc = vec![None; mesh.pairs.len()];
         let (mut dt_coh, mut coh_pair) = (f64::INFINITY, None);
         for (ip, pr) in mesh.pairs.iter().enumerate() {
@@ -382,9 +403,11 @@ impl Solver {
             }
             let w = 0.5 * l * t;
             for k in 0..2 {
-                let (mm, mp) = (mass[pr.nodes[k] as usize], mass[pr.nodes[2 + k] as usize]);
+                let (im, ip_) = (pr.nodes[k] as usize, pr.nodes[2 + k] as usize);
+                let (mm, mp) = (mass[im], mass[ip_]);
                 if mm > 0.0 && mp > 0.0 {
-                    let omega = (k_pen * w * (1.0 / mm + 1.0 / mp)).sqrt();
+                    let kk = k_node[im].max(k_node[ip_]);
+                    let omega = (kk * (1.0 / mm + 1.0 / mp)).sqrt();
                     if 2.0 / omega < dt_coh {
                         dt_coh = 2.0 / omega;
                         coh_pair = Some(ip);
@@ -432,6 +455,8 @@ impl Solver {
             dt_critical,
             safety_factor: case.solver.safety_factor,
             dt: case.solver.safety_factor * dt_critical,
+            mass_scaling: case.solver.mass_scaling,
+            damping: case.solver.damping,
         };
         // --- loads
         let mut prog: Vec<Option<Prog>> = vec![None; nd];
@@ -557,6 +582,7 @@ impl Solver {
             inv_mass,
             conn,
             geo,
+            sc,
             tri_pos,
             parts,
             segs,
@@ -674,7 +700,7 @@ impl Solver {
             .flat_map(|p| p.coh.iter().map(|c| c.dmax))
             .collect();
         let counters = self.counters;
-        self.forces(false)?;
+        self.forces(false, true)?;
         self.counters = counters;
         // the refresh evaluates forces but must not advance the history
         let mut it = saved.into_iter();
@@ -721,10 +747,17 @@ impl Solver {
     }
 
     /// Element pass: internal forces of all parts at the current u. Checks J > 0.
-    fn forces(&mut self, parallel: bool) -> Result<()> {
-        let (conn, geo, x, u, k, law) = (
+    ///
+    /// The linear kernel checks J every [`LINEAR_J_CHECK_EVERY`] steps (and on every
+    /// refresh): a small-strain element does not produce NaN when it inverts, the
+    /// displacement grows smoothly, so a check every few steps finds it a few steps later
+    /// at a quarter less memory traffic. The neo-Hookean kernel checks every step (ln J).
+    fn forces(&mut self, parallel: bool, always_check: bool) -> Result<()> {
+        let check = always_check || self.step % LINEAR_J_CHECK_EVERY == 0;
+        let (conn, geo, sc, x, u, k, law) = (
             &self.conn[..],
             &self.geo[..],
+            &self.sc[..],
             &self.x[..],
             &self.u[..],
             &self.kern,
@@ -733,10 +766,10 @@ impl Solver {
         if parallel {
             self.parts
                 .par_iter_mut()
-                .for_each(|p| p.forces(conn, geo, x, u, k, law));
+                .for_each(|p| p.forces(conn, geo, sc, x, u, k, law, check));
         } else {
             for p in self.parts.iter_mut() {
-                p.forces(conn, geo, x, u, k, law);
+                p.forces(conn, geo, sc, x, u, k, law, check);
             }
         }
         let mut min_j = f64::INFINITY;
@@ -794,7 +827,7 @@ impl Solver {
         let u = &self.u;
         let (d1x, d1y) = (u[i1] - u[i0], u[i1 + 1] - u[i0 + 1]);
         let (d2x, d2y) = (u[i2] - u[i0], u[i2 + 1] - u[i0 + 1]);
-        let r = g.inv_s;
+        let r = self.sc[k].inv_s;
         [
             r * (d1x * g.g[0] + d2x * g.g[2]),
             r * (d1x * g.g[1] + d2x * g.g[3]),
@@ -843,7 +876,7 @@ impl Solver {
         }
         self.time = t1;
         self.step += 1;
-        self.forces(par)?;
+        self.forces(par, false)?;
         // corrector
         let (parts, segs, mass, inv_mass, alpha) = (
             &self.parts[..],
@@ -1062,7 +1095,7 @@ impl Solver {
     /// elements): call it at output steps, not every step.
     pub fn energies(&self) -> Energies {
         let strain: f64 = (0..self.conn.len())
-            .map(|k| self.sed_at(k) * self.geo[k].s * self.geo[k].s)
+            .map(|k| self.sed_at(k) * self.sc[k].s * self.sc[k].s)
             .sum();
         let mut cohesive_elastic = 0.0;
         for p in &self.parts {
@@ -1217,6 +1250,7 @@ impl Solver {
                 + self.inv_mass.capacity());
         b += self.conn.capacity() * size_of::<[u32; 3]>();
         b += self.geo.capacity() * size_of::<TriGeo>();
+        b += self.sc.capacity() * size_of::<TriScale>();
         b += self.tri_pos.capacity() * 4;
         for p in &self.parts {
             b += p.f.capacity() * f + p.coh.capacity() * size_of::<CohElem>();
