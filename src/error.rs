@@ -95,6 +95,11 @@ pub enum Error {
     #[error("static solve failed: {0}")]
     StaticSolve(String),
 
+    /// Stress intensity factors could not be extracted at a tip (bad input, or an
+    /// integration domain that reaches a boundary other than the crack faces).
+    #[error("stress intensity factors: {0}")]
+    Sif(String),
+
     // ---- propagation ------------------------------------------------------------------
     /// The propagation loop could not continue.
     #[error("propagation stopped at increment {increment}: {message}")]
@@ -138,7 +143,7 @@ impl Error {
             | Error::Usage(_) => 2,
             Error::GmshMissing(_) | Error::GmshVersion { .. } | Error::GmshFailed { .. } => 3,
             Error::Msh { .. } | Error::MeshCheck(_) => 4,
-            Error::Solver { .. } | Error::StaticSolve(_) => 5,
+            Error::Solver { .. } | Error::StaticSolve(_) | Error::Sif(_) => 5,
             Error::Propagation { .. } | Error::Mapping(_) => 6,
             Error::PathsDiffer { .. } => 7,
         }

@@ -16,6 +16,7 @@
 //! - [`solver`]: explicit time integration, energies, safety checks;
 //! - [`fields`]: stress recovery and field evaluation;
 //! - [`criterion`]: the direction criterion (sigma_norm / SED rings);
+//! - [`sif`]: stress intensity factors (interaction integral) and J at a tip;
 //! - [`mapping`]: state transfer between meshes;
 //! - [`output`]: VTU, PVD, JSON and CSV writers;
 //! - [`pipeline`]: one meshing iteration (geometry to checked mesh on disk);
@@ -40,6 +41,7 @@ pub mod output;
 pub mod pipeline;
 pub mod plot;
 pub mod propagate;
+pub mod sif;
 pub mod solver;
 pub mod statics;
 

@@ -1,0 +1,644 @@
+//! Stress intensity factors at a crack tip from a static (small-strain, plane-strain,
+//! linear elastic) solution: the domain form of the interaction integral, J from the same
+//! domain, and the closed-form kink angles from the K's.
+//!
+//! # Local crack-tip frame and sign conventions
+//! x1 runs along the crack direction at the tip (out of the crack, [`crate::mesh::Tip`]'s
+//! `direction`), x2 is x1 rotated +90 deg; polar (r, theta) about the tip with theta from
+//! x1, counter-clockwise positive, theta = +-pi on the two crack faces. K_I > 0 opens the
+//! crack; K_II > 0 slides the x2 > 0 face towards -x1 relative to the x2 < 0 face (the
+//! Williams mode II field below), and positive K_II kinks the crack to negative angles, as
+//! in [`crate::criterion::mts_angle`] (pure mode II: -70.5 deg).
+//!
+//! # Auxiliary fields (Williams, plane strain)
+//! The near-tip Williams fields for a unit K (Anderson, Fracture Mechanics, 3rd ed.,
+//! Tables 2.1, 2.2), kappa = 3 - 4 nu, s = sin(theta/2), c = cos(theta/2),
+//! C = 1 / (2 mu sqrt(2 pi)) \[1/Pa\] (displacements per unit K, \[m / (Pa sqrt(m))\]):
+//!
+//! ```text
+//!   u = sqrt(r) g(theta)
+//!   mode I :  g_1 = C c (kappa - 1 + 2 s^2),   g_2 = C s (kappa + 1 - 2 c^2)
+//!   mode II:  g_1 = C s (kappa + 1 + 2 c^2),   g_2 = -C c (kappa - 1 - 2 s^2)
+//!   du_i/dx1 = r^(-1/2) [cos(theta) g_i / 2 - sin(theta) g_i']
+//!   du_i/dx2 = r^(-1/2) [sin(theta) g_i / 2 + cos(theta) g_i']
+//!   eps^aux = sym(grad u^aux),  sigma^aux = lambda tr(eps^aux) I + 2 mu eps^aux
+//! ```
+//!
+//! (g' = dg/dtheta, written out in [`williams_aux`]); the stresses so obtained are the
+//! textbook ones, e.g. mode I sigma_22 = K / sqrt(2 pi r) c (1 + s sin(3 theta / 2)) (unit test).
+//!
+//! # Interaction integral, domain form
+//! Yau, Wang and Corten (1980), domain form of Moës, Dolbow and Belytschko (1999, eq. 37 ff.;
+//! Shih and Asaro 1988), for a homogeneous body without body forces and with straight,
+//! traction-free crack faces inside the domain (a free notch):
+//!
+//! ```text
+//!   I = int_A [ sigma_ij du^aux_i/dx1 + sigma^aux_ij du_i/dx1 - W^(1,2) delta_1j ] dq/dx_j dA
+//!   W^(1,2) = sigma_ij eps^aux_ij                                     [J/m^3]
+//!   I = 2 (K_I K_I^aux + K_II K_II^aux) / E',   E' = E / (1 - nu^2)   (plane strain)
+//!   => K_I = E' I(mode I aux, K^aux = 1) / 2,  K_II = E' I(mode II aux) / 2   [Pa sqrt(m)]
+//!   J = int_A [ sigma_ij du_i/dx1 - W delta_1j ] dq/dx_j dA,  W = sigma:eps / 2   [J/m^2]
+//! ```
+//!
+//! all tensors in the local frame, per unit thickness. For the exact field
+//! J = (K_I^2 + K_II^2) / E'; on the mesh the two differ by the discretisation error, and
+//! [`Sif::j`] against [`Sif::j_from_k`] is a check.
+//!
+//! # The q-function and the domain
+//! q is interpolated from nodal values with the triangles' linear shape functions:
+//!
+//! ```text
+//!   q_a = 1                          r_a <= r_in
+//!   q_a = (r_out - r_a) / (r_out - r_in)   r_in < r_a < r_out      (r_a: node distance to the tip)
+//!   q_a = 0                          r_a >= r_out
+//! ```
+//!
+//! so dq/dx is constant per triangle and non-zero only in the triangles with nodes on both
+//! sides of (or inside) the annulus r_in..r_out: the integrand is evaluated away from the tip,
+//! where the auxiliary fields are smooth, with the 7-point degree-5 Dunavant rule. The FE
+//! strain and stress are constant per triangle. [`Domain::disk`] takes r_in = r_out / 2.
+//! Keep r_in at least about two tip element sizes: a tip triangle with dq != 0 puts the
+//! 1/sqrt(r) singularity of the auxiliary fields under the quadrature.
+//!
+//! The domain must touch no boundary other than the crack faces behind the tip: every
+//! boundary edge (an edge of one triangle) with q > 0 at a node must have both nodes on the
+//! crack (`crack_side != 0`), otherwise [`interaction_integral_at`] stops with
+//! [`Error::Sif`] (a loaded or free outer boundary, a hole or another crack inside the
+//! domain adds boundary terms this form leaves out). Crack faces that are not on the
+//! straight line behind the tip (a kinked path inside the domain) are accepted; their
+//! largest angle off that line is reported in [`Sif::face_deviation_deg`], and the K's
+//! then carry an error of that order.
+
+use std::collections::HashMap;
+
+use crate::criterion::{min_sed_angle, mts_angle};
+use crate::element::T3;
+use crate::error::{Error, Result};
+use crate::fields::triangle_coords;
+use crate::mesh::{Mesh, Tip};
+
+/// The annulus of the q-function (module doc): q = 1 within `r_in` of the tip, 0 beyond
+/// `r_out` \[m\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Domain {
+    pub r_in: f64,
+    pub r_out: f64,
+}
+
+impl Domain {
+    /// The disk of radius `radius` \[m\], q falling from 1 at r = radius / 2 to 0 at radius.
+    pub fn disk(radius: f64) -> Domain {
+        Domain {
+            r_in: 0.5 * radius,
+            r_out: radius,
+        }
+    }
+}
+
+/// Stress intensity factors and J at one tip.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Sif {
+    /// Mode I stress intensity factor K_I \[Pa sqrt(m)\].
+    pub k1: f64,
+    /// Mode II stress intensity factor K_II \[Pa sqrt(m)\] (sign: module doc).
+    pub k2: f64,
+    /// J from the domain integral \[J/m^2\].
+    pub j: f64,
+    /// (K_I^2 + K_II^2) / E' \[J/m^2\], to compare with `j`.
+    pub j_from_k: f64,
+    /// Plane-strain modulus E' = E / (1 - nu^2) \[Pa\].
+    pub e_prime: f64,
+    /// Poisson's ratio nu \[-\] (from lambda, mu).
+    pub nu: f64,
+    /// Tip position \[m\].
+    pub tip: [f64; 2],
+    /// Unit crack direction at the tip (local x1).
+    pub direction: [f64; 2],
+    /// The q-function annulus used.
+    pub r_in: f64,
+    pub r_out: f64,
+    /// Number of triangles with dq/dx != 0 (the integration domain proper).
+    pub elements: usize,
+    /// Largest angle \[deg\] between a crack-face edge with q > 0 and the straight line
+    /// behind the tip (0 for a straight crack).
+    pub face_deviation_deg: f64,
+}
+
+impl Sif {
+    /// Maximum-tangential-stress kink angle from these K's \[deg\]
+    /// ([`crate::criterion::mts_angle`], Erdogan and Sih 1963).
+    pub fn mts_angle_deg(&self) -> f64 {
+        mts_angle(self.k1, self.k2).to_degrees()
+    }
+
+    /// Minimum strain energy density kink angle from these K's \[deg\]
+    /// ([`crate::criterion::min_sed_angle`], Sih 1974, plane strain with `self.nu`).
+    pub fn min_sed_angle_deg(&self) -> f64 {
+        min_sed_angle(self.k1, self.k2, self.nu).to_degrees()
+    }
+
+    /// Mode mixity atan2(K_II, K_I) \[deg\].
+    pub fn mixity_deg(&self) -> f64 {
+        self.k2.atan2(self.k1).to_degrees()
+    }
+}
+
+/// The auxiliary Williams field of one mode for a unit K at local polar (r, theta):
+/// displacement gradient `grad[i][j] = du_i/dx_j` \[1/(Pa sqrt(m))\] and stress
+/// `[s11, s22, s12]` \[1/sqrt(m)\] (module doc).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AuxField {
+    pub grad: [[f64; 2]; 2],
+    pub stress: [f64; 3],
+}
+
+/// Mode of an auxiliary field.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    I,
+    II,
+}
+
+/// The Williams field of `mode` for K = 1 Pa sqrt(m) at (r \[m\], theta \[rad\]) in the local
+/// frame, plane strain with Lame `lambda`, `mu` \[Pa\] (module doc, "Auxiliary fields").
+///
+/// ```text
+///   ds/dtheta = c / 2,  dc/dtheta = -s / 2
+///   mode I :  g_1' = C [ -(s/2)(kappa - 1 + 2 s^2) + 2 s c^2 ]
+///             g_2' = C [  (c/2)(kappa + 1 - 2 c^2) + 2 s^2 c ]
+///   mode II:  g_1' = C [  (c/2)(kappa + 1 + 2 c^2) - 2 s^2 c ]
+///             g_2' = C [  (s/2)(kappa - 1 - 2 s^2) + 2 s c^2 ]
+/// ```
+pub fn williams_aux(mode: Mode, r: f64, theta: f64, lambda: f64, mu: f64) -> AuxField {
+    let nu = lambda / (2.0 * (lambda + mu));
+    let kappa = 3.0 - 4.0 * nu;
+    let big_c = 1.0 / (2.0 * mu * (2.0 * std::f64::consts::PI).sqrt());
+    let (s, c) = (0.5 * theta).sin_cos();
+    let (g, dg) = match mode {
+        Mode::I => (
+            [
+                big_c * c * (kappa - 1.0 + 2.0 * s * s),
+                big_c * s * (kappa + 1.0 - 2.0 * c * c),
+            ],
+            [
+                big_c * (-0.5 * s * (kappa - 1.0 + 2.0 * s * s) + 2.0 * s * c * c),
+                big_c * (0.5 * c * (kappa + 1.0 - 2.0 * c * c) + 2.0 * s * s * c),
+            ],
+        ),
+        Mode::II => (
+            [
+                big_c * s * (kappa + 1.0 + 2.0 * c * c),
+                -big_c * c * (kappa - 1.0 - 2.0 * s * s),
+            ],
+            [
+                big_c * (0.5 * c * (kappa + 1.0 + 2.0 * c * c) - 2.0 * s * s * c),
+                big_c * (0.5 * s * (kappa - 1.0 - 2.0 * s * s) + 2.0 * s * c * c),
+            ],
+        ),
+    };
+    let (sin_t, cos_t) = theta.sin_cos();
+    let inv_sqrt_r = 1.0 / r.sqrt();
+    let mut grad = [[0.0; 2]; 2];
+    for i in 0..2 {
+        grad[i][0] = inv_sqrt_r * (cos_t * 0.5 * g[i] - sin_t * dg[i]);
+        grad[i][1] = inv_sqrt_r * (sin_t * 0.5 * g[i] + cos_t * dg[i]);
+    }
+    let eps = [grad[0][0], grad[1][1], 0.5 * (grad[0][1] + grad[1][0])];
+    let tr = eps[0] + eps[1];
+    AuxField {
+        grad,
+        stress: [
+            lambda * tr + 2.0 * mu * eps[0],
+            lambda * tr + 2.0 * mu * eps[1],
+            2.0 * mu * eps[2],
+        ],
+    }
+}
+
+/// Dunavant's 7-point rule (degree 5) on a triangle: barycentric points and weights
+/// (summing to 1; multiply by the area).
+const DUNAVANT7: [([f64; 3], f64); 7] = {
+    const A1: f64 = 0.059_715_871_789_770;
+    const B1: f64 = 0.470_142_064_105_115;
+    const W1: f64 = 0.132_394_152_788_506;
+    const A2: f64 = 0.797_426_985_353_087;
+    const B2: f64 = 0.101_286_507_323_456;
+    const W2: f64 = 0.125_939_180_544_827;
+    [
+        ([1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0], 0.225),
+        ([A1, B1, B1], W1),
+        ([B1, A1, B1], W1),
+        ([B1, B1, A1], W1),
+        ([A2, B2, B2], W2),
+        ([B2, A2, B2], W2),
+        ([B2, B2, A2], W2),
+    ]
+};
+
+/// [`interaction_integral_at`] at a mesh tip with the disk domain [`Domain::disk`]
+/// of `radius` \[m\].
+pub fn interaction_integral(
+    mesh: &Mesh,
+    u: &[f64],
+    lambda: f64,
+    mu: f64,
+    tip: &Tip,
+    radius: f64,
+) -> Result<Sif> {
+    interaction_integral_at(
+        mesh,
+        u,
+        lambda,
+        mu,
+        tip.position,
+        tip.direction,
+        Domain::disk(radius),
+    )
+}
+
+/// K_I, K_II and J at the tip at `position` \[m\] with crack direction `direction` (any
+/// length, pointing out of the crack) from the displacement `u` (flat
+/// `[u_x0, u_y0, u_x1, ...]` \[m\]) of a small-strain plane-strain solution with Lame
+/// `lambda`, `mu` \[Pa\], by the domain interaction integral over `domain` (module doc).
+pub fn interaction_integral_at(
+    mesh: &Mesh,
+    u: &[f64],
+    lambda: f64,
+    mu: f64,
+    position: [f64; 2],
+    direction: [f64; 2],
+    domain: Domain,
+) -> Result<Sif> {
+    let at = || format!("tip at ({:e}, {:e}) m", position[0], position[1]);
+    let n = mesh.n_nodes();
+    if u.len() != 2 * n {
+        return Err(Error::Sif(format!(
+            "{}: the displacement has {} entries, expected 2 x {n} nodes = {}",
+            at(),
+            u.len(),
+            2 * n
+        )));
+    }
+    if !(lambda.is_finite() && mu.is_finite() && mu > 0.0 && lambda + mu > 0.0) {
+        return Err(Error::Sif(format!(
+            "{}: Lame parameters lambda = {lambda:e} Pa, mu = {mu:e} Pa, expected mu > 0 and \
+             lambda + mu > 0",
+            at()
+        )));
+    }
+    let Domain { r_in, r_out } = domain;
+    if !(r_in.is_finite() && r_out.is_finite() && r_in >= 0.0 && r_out > r_in) {
+        return Err(Error::Sif(format!(
+            "{}: domain radii r_in = {r_in:e} m, r_out = {r_out:e} m, expected \
+             0 <= r_in < r_out",
+            at()
+        )));
+    }
+    let len = direction[0].hypot(direction[1]);
+    if !(len.is_finite() && len > 0.0) {
+        return Err(Error::Sif(format!(
+            "{}: crack direction ({:e}, {:e}) is not a usable vector",
+            at(),
+            direction[0],
+            direction[1]
+        )));
+    }
+    // Rows of R: the local basis e1 (crack direction), e2 (e1 rotated +90 deg).
+    let e1 = [direction[0] / len, direction[1] / len];
+    let e2 = [-e1[1], e1[0]];
+    let to_local = |p: [f64; 2]| {
+        let d = [p[0] - position[0], p[1] - position[1]];
+        [e1[0] * d[0] + e1[1] * d[1], e2[0] * d[0] + e2[1] * d[1]]
+    };
+
+    // Nodal q (module doc).
+    let q: Vec<f64> = mesh
+        .nodes
+        .iter()
+        .map(|&p| {
+            let l = to_local(p);
+            let r = l[0].hypot(l[1]);
+            ((r_out - r) / (r_out - r_in)).clamp(0.0, 1.0)
+        })
+        .collect();
+
+    // Boundary edges with q > 0 must be crack faces (module doc).
+    let mut edge_use: HashMap<(u32, u32), u32> = HashMap::new();
+    for tri in &mesh.triangles {
+        if tri.iter().all(|&v| q[v as usize] == 0.0) {
+            continue;
+        }
+        for k in 0..3 {
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            if q[a as usize] > 0.0 || q[b as usize] > 0.0 {
+                *edge_use.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            }
+        }
+    }
+    let mut face_deviation: f64 = 0.0;
+    for (&(a, b), &count) in &edge_use {
+        if count != 1 {
+            continue;
+        }
+        let (pa, pb) = (mesh.nodes[a as usize], mesh.nodes[b as usize]);
+        let on_crack = mesh.crack_side.get(a as usize).is_some_and(|&s| s != 0)
+            && mesh.crack_side.get(b as usize).is_some_and(|&s| s != 0);
+        if !on_crack {
+            let (la, lb) = (to_local(pa), to_local(pb));
+            return Err(Error::Sif(format!(
+                "{}: the integration domain (r_out = {r_out:e} m) reaches a boundary edge that \
+                 is not a crack face, nodes {a} at ({:e}, {:e}) and {b} at ({:e}, {:e}) m, \
+                 {:e} m from the tip; choose a smaller radius",
+                at(),
+                pa[0],
+                pa[1],
+                pb[0],
+                pb[1],
+                la[0].hypot(la[1]).min(lb[0].hypot(lb[1]))
+            )));
+        }
+        // Angle of each end off the ray theta = pi behind the tip.
+        for l in [to_local(pa), to_local(pb)] {
+            if l[0].hypot(l[1]) > 0.0 {
+                let off = std::f64::consts::PI - l[1].atan2(l[0]).abs();
+                face_deviation = face_deviation.max(off.to_degrees());
+            }
+        }
+    }
+
+    // The integrals.
+    let (mut i1, mut i2, mut j) = (0.0f64, 0.0f64, 0.0f64);
+    let mut elements = 0usize;
+    for (e, tri) in mesh.triangles.iter().enumerate() {
+        let qe = tri.map(|v| q[v as usize]);
+        if qe[0] == qe[1] && qe[1] == qe[2] {
+            continue;
+        }
+        let x = triangle_coords(mesh, e);
+        let t3 = T3::new(x);
+        if t3.area <= 0.0 {
+            return Err(Error::Sif(format!(
+                "{}: triangle {e} (nodes {tri:?}) has area {:e} m^2, expected a positive \
+                 (counter-clockwise) triangle",
+                at(),
+                t3.area
+            )));
+        }
+        elements += 1;
+        // Global gradients, then local: H_loc = R H R^T, grad q_loc = R grad q.
+        let ue = tri.map(|v| [u[2 * v as usize], u[2 * v as usize + 1]]);
+        let h_glob = t3.displacement_gradient(ue);
+        let rot = [e1, e2];
+        let mut h = [[0.0; 2]; 2];
+        for a in 0..2 {
+            for b in 0..2 {
+                for k in 0..2 {
+                    for l in 0..2 {
+                        h[a][b] += rot[a][k] * h_glob[k][l] * rot[b][l];
+                    }
+                }
+            }
+        }
+        let mut dq_glob = [0.0; 2];
+        for a in 0..3 {
+            dq_glob[0] += qe[a] * t3.grad[a][0];
+            dq_glob[1] += qe[a] * t3.grad[a][1];
+        }
+        let dq = [
+            e1[0] * dq_glob[0] + e1[1] * dq_glob[1],
+            e2[0] * dq_glob[0] + e2[1] * dq_glob[1],
+        ];
+        // FE strain and stress (local, constant over the triangle).
+        let eps = [h[0][0], h[1][1], 0.5 * (h[0][1] + h[1][0])];
+        let tr = eps[0] + eps[1];
+        let sig = [
+            lambda * tr + 2.0 * mu * eps[0],
+            lambda * tr + 2.0 * mu * eps[1],
+            2.0 * mu * eps[2],
+        ];
+        // sigma as a full 2x2 matrix, row i column j.
+        let sm = [[sig[0], sig[2]], [sig[2], sig[1]]];
+        let w = 0.5 * (sig[0] * eps[0] + sig[1] * eps[1] + 2.0 * sig[2] * eps[2]);
+        // J: [sigma_ij du_i/dx1 - W delta_1j] dq/dx_j, constant.
+        for jj in 0..2 {
+            let mut term = sm[0][jj] * h[0][0] + sm[1][jj] * h[1][0];
+            if jj == 0 {
+                term -= w;
+            }
+            j += term * dq[jj] * t3.area;
+        }
+        for &(bary, weight) in &DUNAVANT7 {
+            let p = [
+                bary[0] * x[0][0] + bary[1] * x[1][0] + bary[2] * x[2][0],
+                bary[0] * x[0][1] + bary[1] * x[1][1] + bary[2] * x[2][1],
+            ];
+            let l = to_local(p);
+            let r = l[0].hypot(l[1]);
+            if r == 0.0 {
+                continue;
+            }
+            let theta = l[1].atan2(l[0]);
+            let wa = weight * t3.area;
+            for (mode, acc) in [(Mode::I, &mut i1), (Mode::II, &mut i2)] {
+                let aux = williams_aux(mode, r, theta, lambda, mu);
+                let sa = [
+                    [aux.stress[0], aux.stress[2]],
+                    [aux.stress[2], aux.stress[1]],
+                ];
+                let eps_aux = [
+                    aux.grad[0][0],
+                    aux.grad[1][1],
+                    0.5 * (aux.grad[0][1] + aux.grad[1][0]),
+                ];
+                let w12 = sig[0] * eps_aux[0] + sig[1] * eps_aux[1] + 2.0 * sig[2] * eps_aux[2];
+                for jj in 0..2 {
+                    let mut term = 0.0;
+                    for ii in 0..2 {
+                        term += sm[ii][jj] * aux.grad[ii][0] + sa[ii][jj] * h[ii][0];
+                    }
+                    if jj == 0 {
+                        term -= w12;
+                    }
+                    *acc += term * dq[jj] * wa;
+                }
+            }
+        }
+    }
+    if elements == 0 {
+        return Err(Error::Sif(format!(
+            "{}: no triangle has nodes both inside r_in = {r_in:e} m and beyond it up to \
+             r_out = {r_out:e} m (dq = 0 everywhere); the domain is smaller than the mesh \
+             around the tip",
+            at()
+        )));
+    }
+    let nu = lambda / (2.0 * (lambda + mu));
+    let young = mu * (3.0 * lambda + 2.0 * mu) / (lambda + mu);
+    let e_prime = young / (1.0 - nu * nu);
+    let (k1, k2) = (0.5 * e_prime * i1, 0.5 * e_prime * i2);
+    Ok(Sif {
+        k1,
+        k2,
+        j,
+        j_from_k: (k1 * k1 + k2 * k2) / e_prime,
+        e_prime,
+        nu,
+        tip: position,
+        direction: e1,
+        r_in,
+        r_out,
+        elements,
+        face_deviation_deg: face_deviation,
+    })
+}
+
+/// [`interaction_integral`] at every tip of the mesh, in `mesh.tips` order, each with the
+/// disk of `radius` \[m\].
+pub fn tip_sifs(mesh: &Mesh, u: &[f64], lambda: f64, mu: f64, radius: f64) -> Result<Vec<Sif>> {
+    mesh.tips
+        .iter()
+        .map(|t| interaction_integral(mesh, u, lambda, mu, t, radius))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PI: f64 = std::f64::consts::PI;
+
+    fn lame(e: f64, nu: f64) -> (f64, f64) {
+        (
+            e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu)),
+            e / (2.0 * (1.0 + nu)),
+        )
+    }
+
+    /// Williams displacement for unit K (Anderson Table 2.2), to difference numerically.
+    fn williams_u(mode: Mode, r: f64, theta: f64, mu: f64, nu: f64) -> [f64; 2] {
+        let kappa = 3.0 - 4.0 * nu;
+        let f = (r / (2.0 * PI)).sqrt() / (2.0 * mu);
+        let (s, c) = (0.5 * theta).sin_cos();
+        match mode {
+            Mode::I => [
+                f * c * (kappa - 1.0 + 2.0 * s * s),
+                f * s * (kappa + 1.0 - 2.0 * c * c),
+            ],
+            Mode::II => [
+                f * s * (kappa + 1.0 + 2.0 * c * c),
+                -f * c * (kappa - 1.0 - 2.0 * s * s),
+            ],
+        }
+    }
+
+    #[test]
+    fn aux_gradient_matches_finite_differences_of_the_williams_displacement() {
+        let (lambda, mu) = lame(14.2e9, 0.35);
+        let nu = 0.35;
+        for mode in [Mode::I, Mode::II] {
+            for &(x, y) in &[(0.3, 0.1), (-0.2, 0.25), (-0.4, -0.05), (0.05, -0.3)] {
+                let aux = williams_aux(mode, f64::hypot(x, y), f64::atan2(y, x), lambda, mu);
+                let h = 1e-6;
+                let u_at = |x: f64, y: f64| williams_u(mode, x.hypot(y), y.atan2(x), mu, nu);
+                for i in 0..2 {
+                    let d1 = (u_at(x + h, y)[i] - u_at(x - h, y)[i]) / (2.0 * h);
+                    let d2 = (u_at(x, y + h)[i] - u_at(x, y - h)[i]) / (2.0 * h);
+                    let scale = aux.grad[i][0].abs().max(aux.grad[i][1].abs());
+                    assert!(
+                        (aux.grad[i][0] - d1).abs() < 1e-6 * scale,
+                        "{mode:?} ({x},{y}) du{i}/dx1 {} vs {d1}",
+                        aux.grad[i][0]
+                    );
+                    assert!(
+                        (aux.grad[i][1] - d2).abs() < 1e-6 * scale,
+                        "{mode:?} ({x},{y}) du{i}/dx2 {} vs {d2}",
+                        aux.grad[i][1]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn aux_stress_is_the_textbook_williams_stress() {
+        // Anderson, Table 2.1 (K = 1).
+        let (lambda, mu) = lame(5.0e9, 0.3);
+        for &theta in &[-2.9f64, -1.7, -0.4, 0.0, 0.9, 2.2, 3.1] {
+            let r = 0.02;
+            let f = 1.0 / (2.0 * PI * r).sqrt();
+            let (s, c) = (0.5 * theta).sin_cos();
+            let (s3, c3) = (1.5 * theta).sin_cos();
+            let mode1 = [
+                f * c * (1.0 - s * s3),
+                f * c * (1.0 + s * s3),
+                f * c * s * c3,
+            ];
+            let mode2 = [
+                -f * s * (2.0 + c * c3),
+                f * s * c * c3,
+                f * c * (1.0 - s * s3),
+            ];
+            for (mode, expect) in [(Mode::I, mode1), (Mode::II, mode2)] {
+                let aux = williams_aux(mode, r, theta, lambda, mu);
+                for k in 0..3 {
+                    assert!(
+                        (aux.stress[k] - expect[k]).abs() < 1e-10 * f,
+                        "{mode:?} theta {theta} component {k}: {} vs {}",
+                        aux.stress[k],
+                        expect[k]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn dunavant_rule_integrates_quintics_exactly() {
+        // int over the unit right triangle of x^a y^b = a! b! / (a + b + 2)!
+        let fact = |n: u32| (1..=n).map(|k| k as f64).product::<f64>();
+        for a in 0..=5u32 {
+            for b in 0..=(5 - a) {
+                let mut sum = 0.0;
+                for &(l, w) in &DUNAVANT7 {
+                    let (x, y) = (l[1], l[2]);
+                    sum += 0.5 * w * x.powi(a as i32) * y.powi(b as i32);
+                }
+                let exact = fact(a) * fact(b) / fact(a + b + 2);
+                assert!((sum - exact).abs() < 1e-14, "x^{a} y^{b}: {sum} vs {exact}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_domain_reaching_the_outer_boundary_is_refused() {
+        // An uncracked square: every boundary edge is outside the crack.
+        let m = crate::fields::tests::square_mesh(4, 1.0);
+        let u = vec![0.0; 2 * m.n_nodes()];
+        let (lambda, mu) = lame(1e9, 0.3);
+        let err = interaction_integral_at(
+            &m,
+            &u,
+            lambda,
+            mu,
+            [0.5, 0.5],
+            [1.0, 0.0],
+            Domain::disk(0.8),
+        )
+        .expect_err("the disk crosses the boundary");
+        let msg = err.to_string();
+        assert!(msg.contains("not a crack face"), "{msg}");
+        // A displacement of the wrong length is named.
+        let msg = interaction_integral_at(
+            &m,
+            &u[1..],
+            lambda,
+            mu,
+            [0.5, 0.5],
+            [1.0, 0.0],
+            Domain::disk(0.3),
+        )
+        .expect_err("short u")
+        .to_string();
+        assert!(msg.contains("expected 2 x"), "{msg}");
+    }
+}

@@ -1,0 +1,104 @@
+//! Interaction integral on the exact near-tip field: a cracked disk whose boundary is given
+//! the Williams displacement of known K_I, K_II.
+//!
+//! Reference: the Williams field (Anderson, Fracture Mechanics, 3rd ed., Tables 2.1-2.2,
+//! plane strain) is the exact solution of this boundary-value problem (no T-stress, no
+//! higher terms), so the interaction integral must return the prescribed K's for every
+//! domain, and J = (K_I^2 + K_II^2) / E' (Rice 1968; Yau, Wang and Corten 1980).
+//!
+//! ```text
+//!             boundary: u = Williams(K_I, K_II) on r = R = 1 m
+//!          .-----------.
+//!        /    q = 0     \
+//!       |   .-------.    |       domains: r_out = 0.2, 0.4, 0.8 m, r_in = r_out / 2
+//!   (-R,0)==|===o tip|   |       polar mesh, 144 sectors (2.5 deg), innermost ring 3.5 mm
+//!       |   '-------'    |
+//!        \  crack faces /        mixities atan(K_II / K_I) = 0, 30, 60, 90 deg
+//!          '-----------'
+//! ```
+//!
+//! Tolerance: K within 0.5% of the prescribed |K| (measured: see the printout), J within 1%
+//! of (K_I^2 + K_II^2) / E'. Also checks that a K_II > 0 field gives the negative
+//! Erdogan-Sih angle through `Sif::mts_angle_deg` (the sign convention of `criterion.rs`).
+
+#[path = "direction_support/mod.rs"]
+mod support;
+
+use tearpath::criterion::mts_angle;
+use tearpath::sif::{interaction_integral, interaction_integral_at, Domain};
+use tearpath::statics::StaticProblem;
+
+const E: f64 = 14.2e9;
+const NU: f64 = 0.35;
+
+#[test]
+fn interaction_integral_recovers_the_prescribed_williams_k() {
+    let (mesh, boundary) = support::polar_crack_disk(1.0, 0.0035, 144, 7);
+    let lambda = E * NU / ((1.0 + NU) * (1.0 - 2.0 * NU));
+    let mu = E / (2.0 * (1.0 + NU));
+    let e_prime = E / (1.0 - NU * NU);
+    let k = 1.0e6;
+    let mut worst_k: f64 = 0.0;
+    let mut worst_j: f64 = 0.0;
+    for beta in [0.0f64, 30.0, 60.0, 90.0] {
+        let (k1, k2) = (k * beta.to_radians().cos(), k * beta.to_radians().sin());
+        let mut prob = StaticProblem::new(&mesh, lambda, mu, 1.0);
+        for &v in &boundary {
+            let p = mesh.nodes[v];
+            let r = p[0].hypot(p[1]);
+            let uv = support::williams_u(k1, k2, mu, NU, r, support::node_theta(&mesh, v));
+            prob.fix(v, 0, uv[0]).fix(v, 1, uv[1]);
+        }
+        let u = prob.solve().expect("static solve");
+        for radius in [0.2, 0.4, 0.8] {
+            let s = interaction_integral(&mesh, &u, lambda, mu, &mesh.tips[0], radius)
+                .expect("interaction integral");
+            let (e1, e2) = ((s.k1 - k1) / k, (s.k2 - k2) / k);
+            let ej = s.j / ((k1 * k1 + k2 * k2) / e_prime) - 1.0;
+            println!(
+                "beta {beta:4.1} deg, r_out {radius}: K_I {:.6e} (err {:+.4} %), K_II {:.6e} \
+                 (err {:+.4} %), J / J(K exact) - 1 = {:+.4} %, J_from_K / J - 1 = {:+.4} %, \
+                 {} elements",
+                s.k1,
+                100.0 * e1,
+                s.k2,
+                100.0 * e2,
+                100.0 * ej,
+                100.0 * (s.j_from_k / s.j - 1.0),
+                s.elements
+            );
+            worst_k = worst_k.max(e1.abs()).max(e2.abs());
+            worst_j = worst_j.max(ej.abs());
+            assert!(s.face_deviation_deg < 1e-9, "{}", s.face_deviation_deg);
+            if beta > 0.0 {
+                let t = s.mts_angle_deg();
+                assert!(t < 0.0, "K_II > 0 must kink to negative angles, got {t}");
+                assert!((t - mts_angle(k1, k2).to_degrees()).abs() < 0.5);
+            }
+        }
+    }
+    println!(
+        "worst K error {:.3} % of |K|, worst J error {:.3} %",
+        100.0 * worst_k,
+        100.0 * worst_j
+    );
+    assert!(worst_k < 0.005, "K off by {:.3} %", 100.0 * worst_k);
+    assert!(worst_j < 0.01, "J off by {:.3} %", 100.0 * worst_j);
+
+    // A domain that does not fit in the mesh (the disk has r = 1) is refused.
+    let u = vec![0.0; 2 * mesh.n_nodes()];
+    let err = interaction_integral_at(
+        &mesh,
+        &u,
+        lambda,
+        mu,
+        [0.0, 0.0],
+        [1.0, 0.0],
+        Domain {
+            r_in: 0.5,
+            r_out: 1.5,
+        },
+    )
+    .expect_err("domain beyond the outer circle");
+    assert!(err.to_string().contains("not a crack face"), "{err}");
+}
