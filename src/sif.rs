@@ -400,9 +400,9 @@ pub fn interaction_integral_at(
             }
         }
         let mut dq_glob = [0.0; 2];
-        for a in 0..3 {
-            dq_glob[0] += qe[a] * t3.grad[a][0];
-            dq_glob[1] += qe[a] * t3.grad[a][1];
+        for (qa, grad_a) in qe.iter().zip(&t3.grad) {
+            dq_glob[0] += qa * grad_a[0];
+            dq_glob[1] += qa * grad_a[1];
         }
         let dq = [
             e1[0] * dq_glob[0] + e1[1] * dq_glob[1],
@@ -580,12 +580,10 @@ mod tests {
             ];
             for (mode, expect) in [(Mode::I, mode1), (Mode::II, mode2)] {
                 let aux = williams_aux(mode, r, theta, lambda, mu);
-                for k in 0..3 {
+                for (k, (got, want)) in aux.stress.iter().zip(expect).enumerate() {
                     assert!(
-                        (aux.stress[k] - expect[k]).abs() < 1e-10 * f,
-                        "{mode:?} theta {theta} component {k}: {} vs {}",
-                        aux.stress[k],
-                        expect[k]
+                        (got - want).abs() < 1e-10 * f,
+                        "{mode:?} theta {theta} component {k}: {got} vs {want}"
                     );
                 }
             }

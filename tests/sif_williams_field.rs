@@ -17,14 +17,20 @@
 //!          '-----------'
 //! ```
 //!
-//! Tolerance: K within 0.5% of the prescribed |K| (measured: see the printout), J within 1%
-//! of (K_I^2 + K_II^2) / E'. Also checks that a K_II > 0 field gives the negative
-//! Erdogan-Sih angle through `Sif::mts_angle_deg` (the sign convention of `criterion.rs`).
+//! Tolerance: K within 0.5% of the prescribed |K| (measured: at most 0.1%), J within 1%
+//! of (K_I^2 + K_II^2) / E' (measured: 0.22%). Also checks that a K_II > 0 field gives the
+//! negative Erdogan-Sih angle through `Sif::mts_angle_deg` (the sign convention of
+//! `criterion.rs`), and, on this K-dominant field, that the ring-sampled directions
+//! (sigma_norm only, SED only; rings 0.05, 0.075, 0.1 m, range +-100 deg so that the
+//! pure-mode-II angles are interior) are within 2 deg of `Sif::mts_angle_deg` /
+//! `Sif::min_sed_angle_deg` of the computed K's (issue 5 target).
 
 #[path = "direction_support/mod.rs"]
 mod support;
 
-use tearpath::criterion::mts_angle;
+use tearpath::case::{Criterion, OnCut, Propagation, Trigger};
+use tearpath::criterion::{choose_direction, mts_angle};
+use tearpath::fields::{linear_element_value, RecoveredField};
 use tearpath::sif::{interaction_integral, interaction_integral_at, Domain};
 use tearpath::statics::StaticProblem;
 
@@ -40,6 +46,7 @@ fn interaction_integral_recovers_the_prescribed_williams_k() {
     let k = 1.0e6;
     let mut worst_k: f64 = 0.0;
     let mut worst_j: f64 = 0.0;
+    let mut worst_angle: f64 = 0.0;
     for beta in [0.0f64, 30.0, 60.0, 90.0] {
         let (k1, k2) = (k * beta.to_radians().cos(), k * beta.to_radians().sin());
         let mut prob = StaticProblem::new(&mesh, lambda, mu, 1.0);
@@ -50,6 +57,35 @@ fn interaction_integral_recovers_the_prescribed_williams_k() {
             prob.fix(v, 0, uv[0]).fix(v, 1, uv[1]);
         }
         let u = prob.solve().expect("static solve");
+        let elem: Vec<[f64; 4]> = (0..mesh.triangles.len())
+            .map(|t| linear_element_value(&mesh, lambda, mu, &u, t))
+            .collect();
+        let field = RecoveredField::new(&mesh, &elem);
+        let sif = interaction_integral(&mesh, &u, lambda, mu, &mesh.tips[0], 0.4).expect("K");
+        for (criterion, closed) in [
+            (Criterion::SigmaNorm, sif.mts_angle_deg()),
+            (Criterion::Sed, sif.min_sed_angle_deg()),
+        ] {
+            let settings = Propagation {
+                increment_length: 0.01,
+                criterion,
+                theta_range_rad: 100f64.to_radians(),
+                ring_radii: vec![0.05, 0.075, 0.1],
+                angle_step_rad: 0.5f64.to_radians(),
+                trigger: Trigger::Stress(1.0),
+                max_increments: 1,
+                on_cut: OnCut::Stop,
+            };
+            let d = choose_direction(&field, [0.0, 0.0], [1.0, 0.0], &settings);
+            let err = d.theta_p_deg - closed;
+            println!(
+                "beta {beta:4.1} deg, {criterion:?}: ring theta_P {:.2} deg, closed form from the \
+                 computed K {closed:.2} deg, error {err:+.2} deg",
+                d.theta_p_deg
+            );
+            assert!(d.fallback.is_none(), "{:?}", d.fallback);
+            worst_angle = worst_angle.max(err.abs());
+        }
         for radius in [0.2, 0.4, 0.8] {
             let s = interaction_integral(&mesh, &u, lambda, mu, &mesh.tips[0], radius)
                 .expect("interaction integral");
@@ -84,6 +120,11 @@ fn interaction_integral_recovers_the_prescribed_williams_k() {
     );
     assert!(worst_k < 0.005, "K off by {:.3} %", 100.0 * worst_k);
     assert!(worst_j < 0.01, "J off by {:.3} %", 100.0 * worst_j);
+    println!("worst ring-direction error against the computed-K closed forms {worst_angle:.2} deg");
+    assert!(
+        worst_angle < 2.0,
+        "ring direction off by {worst_angle:.2} deg"
+    );
 
     // A domain that does not fit in the mesh (the disk has r = 1) is refused.
     let u = vec![0.0; 2 * mesh.n_nodes()];
