@@ -480,6 +480,7 @@ mod tests {
             ring_radii: vec![1.0, 2.0],
             angle_step_rad: 0.5f64.to_radians(),
             trigger: Trigger::Stress(1.0),
+            trigger_radius: 1.0,
             max_increments: 10,
             on_cut: OnCut::Stop,
         }

@@ -65,6 +65,7 @@ fn symmetric_tension_grows_straight_on_an_unsymmetric_mesh() {
                 ring_radii: radii.clone(),
                 angle_step_rad: 0.5f64.to_radians(),
                 trigger: Trigger::Stress(1.0),
+                trigger_radius: 1.0,
                 max_increments: 1,
                 on_cut: OnCut::Stop,
             };

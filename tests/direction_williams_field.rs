@@ -55,6 +55,7 @@ fn settings(ring_radii: &[f64]) -> Propagation {
         ring_radii: ring_radii.to_vec(),
         angle_step_rad: 0.5f64.to_radians(),
         trigger: Trigger::Stress(1.0),
+        trigger_radius: 1.0,
         max_increments: 1,
         on_cut: OnCut::Stop,
     }

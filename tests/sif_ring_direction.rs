@@ -57,6 +57,7 @@ fn settings(criterion: Criterion, radii: Vec<f64>) -> Propagation {
         ring_radii: radii,
         angle_step_rad: 0.5f64.to_radians(),
         trigger: Trigger::Stress(1.0),
+        trigger_radius: 1.0,
         max_increments: 1,
         on_cut: OnCut::Stop,
     }

@@ -73,6 +73,7 @@ fn interaction_integral_recovers_the_prescribed_williams_k() {
                 ring_radii: vec![0.05, 0.075, 0.1],
                 angle_step_rad: 0.5f64.to_radians(),
                 trigger: Trigger::Stress(1.0),
+                trigger_radius: 1.0,
                 max_increments: 1,
                 on_cut: OnCut::Stop,
             };
