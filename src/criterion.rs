@@ -252,6 +252,7 @@ pub fn choose_direction(
         samples_outside: 0,
     };
     for (k, &r) in settings.ring_radii.iter().enumerate() {
+        let outside_before = out.samples_outside;
         for j in 0..=n {
             let phi = phi_c + theta0 + j as f64 * dtheta;
             let p = [tip[0] + r * phi.cos(), tip[1] + r * phi.sin()];
@@ -270,6 +271,13 @@ pub fn choose_direction(
                     out.samples_outside += 1;
                 }
             }
+        }
+        if out.samples_outside > outside_before {
+            // The ring leaves the body (a free surface or a hole is nearer than r): its
+            // extrema would be those of a cut ring, dominated by the surface. Not used.
+            out.theta_norm_deg.push(None);
+            out.theta_sed_deg.push(None);
+            continue;
         }
         local_maxima(&sn, theta0, dtheta, w, &mut ext);
         let best_norm = ext

@@ -258,8 +258,15 @@ const ENDS: [(&str, bool); 2] = [("start", true), ("end", false)];
 /// in tests/direction_williams_field.rs); at most half of tip_radius.
 pub fn tip_plateau(case: &Case) -> f64 {
     let ms = &case.mesh;
-    let outer_ring = case.propagation.ring_radii.iter().copied().fold(case.propagation.trigger_radius, f64::max);
-    (4.0 * ms.size_tip).max(1.2 * outer_ring).min(0.5 * ms.tip_radius)
+    let outer_ring = case
+        .propagation
+        .ring_radii
+        .iter()
+        .copied()
+        .fold(case.propagation.trigger_radius, f64::max);
+    (4.0 * ms.size_tip)
+        .max(1.2 * outer_ring)
+        .min(0.5 * ms.tip_radius)
 }
 
 /// Write the `.geo` text for `geometry` with the mesh settings and boundary pieces of
