@@ -44,6 +44,17 @@ pub enum Command {
         #[arg(long)]
         tol: f64,
     },
+    /// Draw crack paths (path.json files) over the body outline of a case, as SVG.
+    Plot {
+        /// Case file (JSON) whose outline is drawn.
+        case: PathBuf,
+        /// Path files (path.json / reference_path.json).
+        #[arg(required = true)]
+        paths: Vec<PathBuf>,
+        /// Output SVG file.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Benchmarks (speed is measured by commands, never by tests).
     Bench {
         #[command(subcommand)]
@@ -64,6 +75,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Mesh { case, out } => tearpath::pipeline::mesh_command(&case, &out),
         Command::Run { case, out } => tearpath::propagate::run_command(&case, &out),
         Command::Compare { a, b, tol } => tearpath::compare::compare_command(&a, &b, tol),
+        Command::Plot { case, paths, out } => tearpath::plot::plot_command(&case, &paths, &out),
         Command::Bench {
             what: BenchCommand::Solver(args),
         } => tearpath::bench::solver_command(&args),

@@ -37,6 +37,9 @@ use crate::error::{Error, Result};
 use crate::mesh::{Mesh, NodeId};
 
 /// Write `bytes` to `path` atomically: temporary file in the same folder, then rename.
+/// The file gets mode 0644 (tempfile creates 0600). No fsync: a crash of the process can
+/// never leave a half-written file; surviving a power cut is not the goal, and a sync per
+/// file would cost more than the meshing of a small iteration.
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
@@ -48,7 +51,11 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
         .tempfile_in(dir)
         .map_err(|e| Error::io(dir, "cannot create a temporary file in", e))?;
     tmp.write_all(bytes)
-        .and_then(|_| tmp.as_file().sync_data())
+        .and_then(|_| {
+            use std::os::unix::fs::PermissionsExt;
+            tmp.as_file()
+                .set_permissions(std::fs::Permissions::from_mode(0o644))
+        })
         .map_err(|e| Error::io(tmp.path(), "cannot write", e))?;
     tmp.persist(path)
         .map_err(|e| Error::io(path, "cannot rename the temporary file onto", e.error))?;

@@ -176,6 +176,28 @@ pub fn paths_svg(g: &Geometry, paths: &[(String, String, Vec<Vec<Point>>)], w: f
     s
 }
 
+/// `tearpath plot CASE.json PATH.json... --out FIG.svg`: the paths over the body outline.
+pub fn plot_command(
+    case: &std::path::Path,
+    paths: &[std::path::PathBuf],
+    out: &std::path::Path,
+) -> crate::Result<()> {
+    let case = crate::case::Case::from_file(case)?;
+    const COLOURS: [&str; 6] = ["#d00", "#06c", "#090", "#c60", "#909", "#000"];
+    let mut series = Vec::new();
+    for (i, p) in paths.iter().enumerate() {
+        let lines = crate::compare::read_path_file(p)?;
+        series.push((
+            p.display().to_string(),
+            COLOURS[i % COLOURS.len()].to_string(),
+            lines,
+        ));
+    }
+    crate::output::atomic_write(out, paths_svg(&case.geometry, &series, 800.0).as_bytes())?;
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")

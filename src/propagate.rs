@@ -223,8 +223,8 @@ struct Run<'a> {
     pvd: Vec<(f64, String)>,
     started: Instant,
     cut: bool,
-    /// Largest external work seen so far \[J\].
-    peak_work: f64,
+    /// (external work \[J\], balance error \[-\]) at every history sample.
+    balance: Vec<(f64, f64)>,
 }
 
 /// Run the propagation loop of `case` into `out` (created; must be empty or absent).
@@ -268,7 +268,7 @@ pub fn run(case: &Case, out: &Path, opts: &RunOptions) -> Result<RunSummary> {
         pvd: vec![],
         started: Instant::now(),
         cut: false,
-        peak_work: 0.0,
+        balance: Vec::new(),
     };
     match r.iterate(end_time) {
         Ok(stop) => {
@@ -446,8 +446,7 @@ impl Run<'_> {
         let history = &mut self.history;
         let interval = case.solver.output_interval.unwrap_or(end_time / 1000.0);
         let cut = self.cut;
-        let mut max_balance = self.summary.max_energy_balance_error;
-        let mut peak_work = self.peak_work;
+        let balance = &mut self.balance;
         let mut peak = self.summary.peak_load_n;
         let crack_length: f64 = self.geometry.cracks.iter().map(|c| c.length()).sum();
         let mut io_err: Option<Error> = None;
@@ -455,11 +454,7 @@ impl Run<'_> {
             if s.time() >= history.next_time {
                 let row = HistoryRow::sample(case, s, crack_length);
                 peak = peak.max(row.load_force.abs());
-                // Relative balance error is meaningless while almost no work has been done.
-                if row.energies.external_work >= BALANCE_FLOOR * peak_work {
-                    max_balance = max_balance.max(row.energies.balance_error);
-                }
-                peak_work = peak_work.max(row.energies.external_work);
+                balance.push((row.energies.external_work, row.energies.balance_error));
                 if let Err(e) = history.write(&row, interval) {
                     io_err = Some(e);
                     return true;
@@ -501,8 +496,7 @@ impl Run<'_> {
         if let Some(e) = io_err {
             return Err(e);
         }
-        self.summary.max_energy_balance_error = max_balance;
-        self.peak_work = peak_work;
+        self.summary.max_energy_balance_error = max_balance_error(&self.balance);
         self.summary.peak_load_n = peak;
         if self.summary.kinetic_strain_ratio_first_trigger.is_none() && !triggered.is_empty() {
             let e = solver.energies();
@@ -814,9 +808,16 @@ pub fn advance_tip(
 /// it (the geometry checks refuse a tip within one tip size of a line) \[-\].
 pub const CUT_MARGIN: f64 = 1.5;
 
-/// The balance error is tracked once the external work exceeds this fraction of the largest
-/// external work seen so far (before that it is a ratio of round-off terms) \[-\].
+/// The balance error counts once the external work exceeds this fraction of the largest
+/// external work of the run (before that it is a ratio of round-off terms) \[-\].
 pub const BALANCE_FLOOR: f64 = 0.05;
+
+/// Largest balance error over the samples whose external work is at least
+/// [`BALANCE_FLOOR`] x the largest of the run.
+fn max_balance_error(samples: &[(f64, f64)]) -> f64 {
+    let peak = samples.iter().map(|s| s.0).fold(0.0, f64::max);
+    samples.iter().filter(|s| s.0 >= BALANCE_FLOOR * peak && peak > 0.0).map(|s| s.1).fold(0.0, f64::max)
+}
 
 /// The trigger is checked every this many solver steps (the tip patch only; at quasi-static
 /// loading rates the load changes by a negligible amount in that many steps).

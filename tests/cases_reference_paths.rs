@@ -1,0 +1,110 @@
+//! Every case in `cases/` runs to its end and reproduces its stored path (issue 4, item 7).
+//!
+//! Reference: `cases/<case>/reference_path.json`, written by `tearpath run` with the case as
+//! it is (see each case's README). The comparison is `tearpath compare`'s: the symmetric
+//! Hausdorff distance between the crack polylines.
+//!
+//! Tolerance: 2 x size_tip of the case. The run is deterministic on one machine (gmsh with
+//! one thread gives byte-identical meshes; the solver's sums have a fixed order), so the
+//! tolerance only has to cover floating-point differences between builds and machines.
+//! One tip element is the resolution of a path on its mesh; a difference larger than two
+//! means a different path, not round-off.
+//!
+//! ```text
+//!   case.json ──► run ──► path.json ──► hausdorff(path, reference_path) <= 2 h_tip
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use tearpath::case::Case;
+use tearpath::compare::{hausdorff, mean_distance, read_path_file};
+use tearpath::propagate::{run, RunOptions};
+
+fn case_dir(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases")
+        .join(name)
+}
+
+fn run_and_compare(name: &str) -> tearpath::propagate::RunSummary {
+    let dir = case_dir(name);
+    let case = Case::from_file(&dir.join("case.json")).expect("the case file is valid");
+    let out = tempfile::tempdir().unwrap();
+    let s = run(&case, &out.path().join("run"), &RunOptions::default())
+        .expect("the case runs to its end");
+    assert_eq!(s.status, "finished", "{}", s.reason);
+    let got = read_path_file(&out.path().join("run").join("path.json")).unwrap();
+    let want = read_path_file(&dir.join("reference_path.json")).unwrap();
+    assert_eq!(got.len(), want.len(), "number of cracks");
+    let tol = 2.0 * case.mesh.size_tip;
+    for (k, (a, b)) in got.iter().zip(&want).enumerate() {
+        let h = hausdorff(a, b);
+        let m = mean_distance(a, b);
+        eprintln!("{name} crack {k}: Hausdorff {h:.3e} m, mean {m:.3e} m (tolerance {tol:.3e} m)");
+        assert!(
+            h <= tol,
+            "{name} crack {k}: Hausdorff distance {h:.3e} m > {tol:.3e} m"
+        );
+    }
+    // Quasi-static before the first trigger (issue 4: below 5%).
+    let ratio = s
+        .kinetic_strain_ratio_first_trigger
+        .expect("the crack grew");
+    assert!(
+        ratio < 0.05,
+        "{name}: kinetic / strain energy at the first trigger {ratio:.3e}"
+    );
+    assert!(
+        s.max_energy_balance_error < 0.02,
+        "{name}: balance error {:.2}%",
+        100.0 * s.max_energy_balance_error
+    );
+    s
+}
+
+#[test]
+fn every_case_folder_is_tested_here() {
+    let mut names: Vec<String> =
+        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("cases"))
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.path().join("case.json").exists())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["beam_mixed_mode", "gelatin_tension"],
+        "add a test below for every new case"
+    );
+}
+
+#[test]
+fn gelatin_tension_tears_across_essentially_horizontally() {
+    let s = run_and_compare("gelatin_tension");
+    assert!(s.reason.contains("cut"), "{}", s.reason);
+    let path = read_path_file(&case_dir("gelatin_tension").join("reference_path.json")).unwrap();
+    let pts = &path[0];
+    let end = pts[pts.len() - 1];
+    // Across the 8 mm block, ending on the right edge, within 1 mm of the 10 mm height.
+    assert!(
+        (end[0] - 0.008).abs() < 1e-9,
+        "ends on the right edge: {end:?}"
+    );
+    let dev = pts.iter().map(|p| (p[1] - 0.010).abs()).fold(0.0, f64::max);
+    assert!(dev < 1e-3, "largest deviation from horizontal {dev:.3e} m");
+}
+
+#[test]
+fn beam_mixed_mode_runs_from_the_notch_towards_the_load_point() {
+    run_and_compare("beam_mixed_mode");
+    let path = read_path_file(&case_dir("beam_mixed_mode").join("reference_path.json")).unwrap();
+    let pts = &path[0];
+    // The first 40 mm of growth head up and towards mid-span (x = 187.5 mm), as in the paper.
+    let notch_tip = [0.1375, 0.019];
+    let p = pts.iter().find(|p| p[1] >= 0.059).expect("grows 40 mm up");
+    assert!(
+        p[0] > notch_tip[0] + 0.005,
+        "moved towards the load point: {p:?}"
+    );
+}
