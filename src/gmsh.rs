@@ -249,6 +249,9 @@ fn list(tags: &[usize]) -> String {
         .join(", ")
 }
 
+/// The options block of every `.geo` (template in `geo/options.geo`).
+const OPTIONS_GEO: &str = include_str!("../geo/options.geo");
+
 /// Which end of a crack: (name in physical groups, is it the start).
 const ENDS: [(&str, bool); 2] = [("start", true), ("end", false)];
 
@@ -487,25 +490,13 @@ pub fn write_geo(case: &Case, geometry: &Geometry, msh_name: &str) -> Result<Str
         "// Self-contained: `gmsh <this file> -parse_and_exit` meshes it and saves \"{msh_name}\"."
     );
     let _ = writeln!(w, "// Units: metres. Built-in kernel.\n");
-    let _ = writeln!(
+    let _ = write!(
         w,
-        "// ---- options: one thread and a fixed seed (reproducible), sizes only from the fields"
+        "{}",
+        OPTIONS_GEO
+            .replace("{algorithm}", &ms.algorithm.to_string())
+            .replace("{size_far}", &format!("{:?}", ms.size_far))
     );
-    for (k, v) in [
-        ("General.NumThreads", "1".to_string()),
-        ("Geometry.AutoCoherence", "0".to_string()),
-        ("Mesh.Algorithm", ms.algorithm.to_string()),
-        ("Mesh.RandomSeed", "1".to_string()),
-        ("Mesh.MeshSizeExtendFromBoundary", "0".to_string()),
-        ("Mesh.MeshSizeFromPoints", "0".to_string()),
-        ("Mesh.MeshSizeFromCurvature", "0".to_string()),
-        ("Mesh.MeshSizeMax", format!("{:?}", ms.size_far)),
-        ("Mesh.MshFileVersion", "2.2".to_string()),
-        ("Mesh.Binary", "0".to_string()),
-        ("Mesh.SaveAll", "0".to_string()),
-    ] {
-        let _ = writeln!(w, "{k} = {v};");
-    }
     let _ = writeln!(
         w,
         "\n// ---- points: outer vertices (+ mouths, point pieces, edge_part ends), holes, cracks"

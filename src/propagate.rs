@@ -816,7 +816,11 @@ pub const BALANCE_FLOOR: f64 = 0.05;
 /// [`BALANCE_FLOOR`] x the largest of the run.
 fn max_balance_error(samples: &[(f64, f64)]) -> f64 {
     let peak = samples.iter().map(|s| s.0).fold(0.0, f64::max);
-    samples.iter().filter(|s| s.0 >= BALANCE_FLOOR * peak && peak > 0.0).map(|s| s.1).fold(0.0, f64::max)
+    samples
+        .iter()
+        .filter(|s| s.0 >= BALANCE_FLOOR * peak && peak > 0.0)
+        .map(|s| s.1)
+        .fold(0.0, f64::max)
 }
 
 /// The trigger is checked every this many solver steps (the tip patch only; at quasi-static
