@@ -202,9 +202,7 @@ impl Run {
         self.solver.set_state(&self.start)?;
         self.solver.reset_energy_reference();
         let t0 = Instant::now();
-        for _ in 0..steps {
-            self.solver.step()?;
-        }
+        self.solver.run_steps(steps)?;
         let s = t0.elapsed().as_secs_f64();
         self.seconds.push(s);
         self.rates.push(self.elements as f64 * steps as f64 / s);
@@ -298,9 +296,7 @@ pub fn solver_command(args: &SolverBenchArgs) -> Result<()> {
     for r in runs.iter_mut() {
         r.solver.set_state(&r.start)?;
         r.solver.reset_energy_reference();
-        for _ in 0..args.steps.min(50) {
-            r.solver.step()?;
-        }
+        r.solver.run_steps(args.steps.min(50))?;
     }
     for _ in 0..args.reps {
         for r in runs.iter_mut() {

@@ -37,9 +37,7 @@ fn run(model: MaterialModel, threads: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, [
     );
     let mut s = Solver::new(&m, &c).unwrap();
     assert_eq!(s.threads(), threads);
-    for _ in 0..1500 {
-        s.step().unwrap();
-    }
+    s.run_steps(1500).unwrap();
     let e = s.energies();
     (
         s.displacement().to_vec(),
@@ -55,7 +53,7 @@ fn run(model: MaterialModel, threads: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, [
 }
 
 #[test]
-fn one_and_two_threads_agree_bit_for_bit() {
+fn one_two_and_four_threads_agree_bit_for_bit() {
     for model in [MaterialModel::LinearElastic, MaterialModel::NeoHookean] {
         let a = run(model, 1);
         let b = run(model, 2);

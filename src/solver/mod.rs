@@ -33,8 +33,10 @@
 //! A failed solver refuses to step or to hand out its state.
 
 mod kernel;
+mod team;
 
-use rayon::prelude::*;
+use std::ops::Range;
+use std::sync::atomic::Ordering;
 
 use crate::case::{Case, Load, MaterialModel};
 use crate::cohesive::Bilinear;
@@ -147,9 +149,16 @@ pub struct CohesiveProbe {
     pub normal: [f64; 2],
 }
 
+/// Why a step loop stopped early.
+enum Stop {
+    Inverted,
+    NonFinite,
+    BlowUp,
+}
+
 /// Displacement programme of one prescribed dof.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Prog {
+pub(crate) enum Prog {
     Fixed,
     /// u = velocity x ramp_displacement(t, ramp_time).
     Ramp {
@@ -159,7 +168,7 @@ enum Prog {
 }
 
 impl Prog {
-    fn u(&self, t: f64) -> f64 {
+    pub(crate) fn u(&self, t: f64) -> f64 {
         match *self {
             Prog::Fixed => 0.0,
             Prog::Ramp {
@@ -168,7 +177,7 @@ impl Prog {
             } => velocity * crate::case::ramp_displacement(t, ramp_time),
         }
     }
-    fn v(&self, t: f64) -> f64 {
+    pub(crate) fn v(&self, t: f64) -> f64 {
         match *self {
             Prog::Fixed => 0.0,
             Prog::Ramp {
@@ -178,7 +187,7 @@ impl Prog {
         }
     }
     /// d/dt of `v`: velocity x pi/(2T) sin(pi t / T) during the ramp.
-    fn a(&self, t: f64) -> f64 {
+    pub(crate) fn a(&self, t: f64) -> f64 {
         match *self {
             Prog::Fixed => 0.0,
             Prog::Ramp {
@@ -197,22 +206,22 @@ impl Prog {
 }
 
 #[derive(Debug, Clone, Copy)]
-struct Prescribed {
-    dof: usize,
-    prog: Prog,
+pub(crate) struct Prescribed {
+    pub dof: usize,
+    pub prog: Prog,
     /// Support reaction at the last step \[N\].
-    reaction: f64,
+    pub reaction: f64,
 }
 
 #[derive(Debug, Clone, Copy)]
-struct TractionDof {
-    dof: usize,
+pub(crate) struct TractionDof {
+    pub dof: usize,
     /// Nodal force at full load \[N\].
-    base: f64,
-    ramp_time: f64,
+    pub base: f64,
+    pub ramp_time: f64,
     /// Force and displacement at the last step.
-    f_prev: f64,
-    u_prev: f64,
+    pub f_prev: f64,
+    pub u_prev: f64,
 }
 
 /// The explicit solver. See the module docs.
@@ -254,9 +263,11 @@ pub struct Solver {
     kinetic: f64,
     /// Largest W_ext + E_0 seen (the reference for the blow-up check) \[J\].
     budget: f64,
-    /// Per node chunk: (sum m v^2, sum m v_half^2) of the last corrector.
-    partials: Vec<(f64, f64)>,
-    pool: Option<rayon::ThreadPool>,
+    /// Per node chunk: its prescribed and traction entries (both sorted by dof).
+    presc_ranges: Vec<Range<usize>>,
+    trac_ranges: Vec<Range<usize>>,
+    /// Per node chunk: sums of the last corrector.
+    sums: Vec<team::ChunkSums>,
     threads: usize,
     failed: Option<String>,
 }
@@ -440,7 +451,8 @@ impl Solver {
             }
         }
         let chunk = 2 * n.div_ceil(N_PARTS).max(1);
-        let segs = kernel::segments(&parts, nd, chunk);
+        let mut segs = kernel::segments(&parts, nd, chunk);
+        segs.resize(N_PARTS.max(segs.len()), Vec::new());
         let n_chunks = segs.len();
         // --- stable step
         let dt_critical = match coh_pair {
@@ -563,6 +575,18 @@ impl Solver {
                 });
             }
         }
+        tractions.sort_by_key(|t: &TractionDof| t.dof);
+        let by_chunk = |dofs: Vec<usize>| -> Vec<Range<usize>> {
+            (0..n_chunks)
+                .map(|k| {
+                    let lo = dofs.partition_point(|&d| d < k * chunk);
+                    let hi = dofs.partition_point(|&d| d < (k + 1) * chunk);
+                    lo..hi
+                })
+                .collect()
+        };
+        let presc_ranges = by_chunk(prescribed.iter().map(|p: &Prescribed| p.dof).collect());
+        let trac_ranges = by_chunk(tractions.iter().map(|t| t.dof).collect());
         let dirichlet_groups = groups
             .into_iter()
             .map(|(name, dofs)| {
@@ -605,8 +629,9 @@ impl Solver {
             counters: EnergyCounters::default(),
             kinetic: 0.0,
             budget: 0.0,
-            partials: vec![(0.0, 0.0); n_chunks],
-            pool: None,
+            sums: vec![team::ChunkSums::default(); n_chunks],
+            presc_ranges,
+            trac_ranges,
             threads: 1,
             failed: None,
         };
@@ -615,30 +640,11 @@ impl Solver {
         Ok(s)
     }
 
-    /// Use `threads` threads for the step (a persistent rayon pool for more than one).
-    /// Results do not depend on it (fixed partition, fixed summation order).
+    /// Use `threads` threads in [`Solver::run_steps`] / [`Solver::run_until`] (at most
+    /// the number of parts, 4). Results do not depend on it (fixed partition, fixed
+    /// summation order).
     pub fn set_threads(&mut self, threads: usize) -> Result<()> {
-        let threads = threads.max(1);
-        if threads == self.threads && (threads == 1) == self.pool.is_none() {
-            return Ok(());
-        }
-        self.pool = if threads > 1 {
-            Some(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .build()
-                    .map_err(|e| Error::Solver {
-                        step: self.step,
-                        time: self.time,
-                        element: None,
-                        message: format!("cannot start a pool of {threads} threads: {e}"),
-                        hint: "lower solver.threads".into(),
-                    })?,
-            )
-        } else {
-            None
-        };
-        self.threads = threads;
+        self.threads = threads.clamp(1, N_PARTS);
         Ok(())
     }
 
@@ -700,7 +706,7 @@ impl Solver {
             .flat_map(|p| p.coh.iter().map(|c| c.dmax))
             .collect();
         let counters = self.counters;
-        self.forces(false, true)?;
+        self.forces()?;
         self.counters = counters;
         // the refresh evaluates forces but must not advance the history
         let mut it = saved.into_iter();
@@ -746,14 +752,13 @@ impl Solver {
         self.budget = self.counters.initial_energy;
     }
 
-    /// Element pass: internal forces of all parts at the current u. Checks J > 0.
-    ///
-    /// The linear kernel checks J every [`LINEAR_J_CHECK_EVERY`] steps (and on every
-    /// refresh): a small-strain element does not produce NaN when it inverts, the
-    /// displacement grows smoothly, so a check every few steps finds it a few steps later
-    /// at a quarter less memory traffic. The neo-Hookean kernel checks every step (ln J).
-    fn forces(&mut self, parallel: bool, always_check: bool) -> Result<()> {
-        let check = always_check || self.step % LINEAR_J_CHECK_EVERY == 0;
+    /// Element pass at the current u, all parts, on this thread, J checked (the step loop
+    /// runs its own passes, see [`team`]). The linear kernel checks J only every
+    /// [`LINEAR_J_CHECK_EVERY`] steps in the loop: a small-strain element does not
+    /// produce NaN when it inverts, its displacement grows smoothly, so a check every few
+    /// steps finds it a few steps later at a quarter less memory traffic per step. The
+    /// neo-Hookean kernel checks every step (it needs ln J).
+    fn forces(&mut self) -> Result<()> {
         let (conn, geo, sc, x, u, k, law) = (
             &self.conn[..],
             &self.geo[..],
@@ -763,14 +768,8 @@ impl Solver {
             &self.kern,
             &self.law,
         );
-        if parallel {
-            self.parts
-                .par_iter_mut()
-                .for_each(|p| p.forces(conn, geo, sc, x, u, k, law, check));
-        } else {
-            for p in self.parts.iter_mut() {
-                p.forces(conn, geo, sc, x, u, k, law, check);
-            }
+        for p in self.parts.iter_mut() {
+            p.forces(conn, geo, sc, x, u, k, law, true);
         }
         let mut min_j = f64::INFINITY;
         for p in &self.parts {
@@ -836,8 +835,21 @@ impl Solver {
         ]
     }
 
-    /// One central-difference step of size [`Solver::dt`].
+    /// One central-difference step of size [`Solver::dt`] (on the calling thread; use
+    /// [`Solver::run_steps`] or [`Solver::run_until`] for threads).
     pub fn step(&mut self) -> Result<()> {
+        self.run_team(1, 1)
+    }
+
+    /// `n` steps, with the solver's threads when `n` is large enough to pay for starting
+    /// them (the threads live for this call).
+    pub fn run_steps(&mut self, n: u64) -> Result<()> {
+        let t = if n >= 16 { self.threads } else { 1 };
+        self.run_team(n, t)
+    }
+
+    /// `n` steps by a team of `t` threads (see [`team`]): the calling thread is thread 0.
+    fn run_team(&mut self, n: u64, t: usize) -> Result<()> {
         if let Some(m) = &self.failed {
             return Err(Error::Solver {
                 step: self.step,
@@ -847,122 +859,121 @@ impl Solver {
                 hint: "resume from a valid state with set_state".into(),
             });
         }
-        match self.pool.take() {
-            Some(pool) => {
-                let r = pool.install(|| self.step_inner(true));
-                self.pool = Some(pool);
-                r
-            }
-            None => self.step_inner(false),
+        if n == 0 {
+            return Ok(());
         }
-    }
-
-    fn step_inner(&mut self, par: bool) -> Result<()> {
+        let t = t.clamp(1, N_PARTS);
         let dt = self.stable.dt;
-        let (t0, t1) = (self.time, self.time + dt);
-        let cs = self.chunk;
-        // predictor
-        if par {
-            self.u
-                .par_chunks_mut(cs)
-                .zip(self.v.par_chunks_mut(cs))
-                .zip(self.a.par_chunks(cs))
-                .for_each(|((u, v), a)| kernel::predictor(u, v, a, dt));
-        } else {
-            kernel::predictor(&mut self.u, &mut self.v, &self.a, dt);
-        }
-        for p in &self.prescribed {
-            self.u[p.dof] = p.prog.u(t1);
-        }
-        self.time = t1;
-        self.step += 1;
-        self.forces(par, false)?;
-        // corrector
-        let (parts, segs, mass, inv_mass, alpha) = (
-            &self.parts[..],
-            &self.segs[..],
-            &self.mass[..],
-            &self.inv_mass[..],
-            self.alpha,
+        let fixed = team::Fixed {
+            conn: &self.conn,
+            geo: &self.geo,
+            sc: &self.sc,
+            x: &self.x,
+            mass: &self.mass,
+            inv_mass: &self.inv_mass,
+            segs: &self.segs,
+            presc_ranges: &self.presc_ranges,
+            trac_ranges: &self.trac_ranges,
+            kern: self.kern,
+            law: self.law,
+            alpha: self.alpha,
+            dt,
+            cs: self.chunk,
+            nd: 2 * self.n_nodes,
+        };
+        let raw = team::Raw {
+            u: self.u.as_mut_ptr(),
+            v: self.v.as_mut_ptr(),
+            a: self.a.as_mut_ptr(),
+            parts: self.parts.as_mut_ptr(),
+            presc: self.prescribed.as_mut_ptr(),
+            trac: self.tractions.as_mut_ptr(),
+            sums: self.sums.as_mut_ptr(),
+        };
+        let ctl = team::Control::new();
+        let bar = team::SpinBarrier::new(t);
+        let mut stop = None;
+        let (counters, time, step, kinetic, budget) = (
+            &mut self.counters,
+            &mut self.time,
+            &mut self.step,
+            &mut self.kinetic,
+            &mut self.budget,
         );
-        if par {
-            self.v
-                .par_chunks_mut(cs)
-                .zip(self.a.par_chunks_mut(cs))
-                .zip(self.partials.par_iter_mut())
-                .enumerate()
-                .for_each(|(k, ((v, a), out))| {
-                    *out =
-                        kernel::corrector(k * cs, v, a, &segs[k], parts, mass, inv_mass, dt, alpha)
-                });
-        } else {
-            for (k, ((v, a), out)) in self
-                .v
-                .chunks_mut(cs)
-                .zip(self.a.chunks_mut(cs))
-                .zip(self.partials.iter_mut())
-                .enumerate()
-            {
-                *out = kernel::corrector(k * cs, v, a, &segs[k], parts, mass, inv_mass, dt, alpha);
+        std::thread::scope(|scope| {
+            for k in 1..t {
+                let (f, r, c, b) = (&fixed, &raw, &ctl, &bar);
+                scope.spawn(move || team::helper(f, r, c, b, k, t));
+            }
+            let own = team::owned(0, t);
+            for _ in 0..n {
+                let (t0, t1) = (*time, *time + dt);
+                ctl.publish(t0, t1, (*step + 1) % LINEAR_J_CHECK_EVERY == 0);
+                bar.wait(); // B0
+                            // SAFETY: the phases touch disjoint data per thread, the barriers order them
+                            // (see `team`); thread 0 is this one.
+                unsafe { team::phase_a(&fixed, &raw, &ctl, own.clone()) };
+                bar.wait(); // B1
+                unsafe { team::phase_b(&fixed, &raw, &ctl, own.clone()) };
+                bar.wait(); // B2
+                unsafe { team::phase_c(&fixed, &raw, &ctl, own.clone()) };
+                bar.wait(); // B3: the others wait at B0 while this thread sums up
+                *time = t1;
+                *step += 1;
+                // SAFETY: the helpers are waiting at B0; nobody writes parts or sums.
+                let (parts, sums) = unsafe {
+                    (
+                        std::slice::from_raw_parts(raw.parts as *const Part, N_PARTS),
+                        std::slice::from_raw_parts(raw.sums as *const team::ChunkSums, N_PARTS),
+                    )
+                };
+                let mut min_j = f64::INFINITY;
+                for p in parts {
+                    min_j = min_j.min(p.min_j);
+                    counters.cohesive_dissipated += p.dissipated;
+                }
+                let (mut ke2, mut dp2) = (0.0, 0.0);
+                for c in sums {
+                    ke2 += c.ke2;
+                    dp2 += c.dp2;
+                    counters.external_work += c.w_ext;
+                }
+                counters.damping_work += fixed.alpha * dp2 * dt;
+                *kinetic = 0.5 * ke2;
+                *budget = budget.max(counters.external_work + counters.initial_energy);
+                if !(min_j > 0.0) {
+                    stop = Some(Stop::Inverted);
+                } else if !kinetic.is_finite() {
+                    stop = Some(Stop::NonFinite);
+                } else if *step > 2 && *kinetic > 10.0 * *budget && *kinetic > 0.0 {
+                    stop = Some(Stop::BlowUp);
+                }
+                if stop.is_some() {
+                    break;
+                }
+            }
+            ctl.go.store(false, Ordering::Release);
+            bar.wait(); // B0: release the helpers to exit
+        });
+        match stop {
+            None => Ok(()),
+            Some(Stop::Inverted) => Err(self.fail_inverted()),
+            Some(Stop::NonFinite) => Err(self.fail_nonfinite()),
+            Some(Stop::BlowUp) => {
+                let msg = format!(
+                    "energy blow-up: kinetic energy {:.3e} J exceeds 10 x the energy supplied so far ({:.3e} J); the explicit step dt = {:.3e} s (safety factor {} x critical estimate {:.3e} s) is unstable",
+                    self.kinetic, self.budget, dt, self.stable.safety_factor, self.stable.dt_critical
+                );
+                self.failed = Some(msg.clone());
+                Err(Error::Solver {
+                    step: self.step,
+                    time: self.time,
+                    element: None,
+                    message: msg,
+                    hint: "lower solver.safety_factor (at most 1; default 0.7), or stiffen less: raise cohesive.elastic_fraction or lower cohesive.contact_factor".into(),
+                })
             }
         }
-        let (mut ke2, mut dp2) = (0.0, 0.0);
-        for &(k, d) in &self.partials {
-            ke2 += k;
-            dp2 += d;
-        }
-        let hdt = 0.5 * dt;
-        // tractions (f_ext), then prescribed dofs
-        for tr in self.tractions.iter_mut() {
-            let d = tr.dof;
-            let m = self.mass[d / 2];
-            let f1 = tr.base * crate::case::ramp_factor(t1, tr.ramp_time);
-            let v_old = self.v[d];
-            self.a[d] += f1 * self.inv_mass[d / 2];
-            self.v[d] += hdt * f1 * self.inv_mass[d / 2];
-            ke2 += m * (self.v[d] * self.v[d] - v_old * v_old);
-            self.counters.external_work += 0.5 * (tr.f_prev + f1) * (self.u[d] - tr.u_prev);
-            tr.f_prev = f1;
-            tr.u_prev = self.u[d];
-        }
-        for p in self.prescribed.iter_mut() {
-            let d = p.dof;
-            let m = self.mass[d / 2];
-            let (ap, vp) = (p.prog.a(t1), p.prog.v(t1));
-            let r1 = m * (ap - self.a[d]);
-            let v_old = self.v[d];
-            self.a[d] = ap;
-            self.v[d] = vp;
-            ke2 += m * (vp * vp - v_old * v_old);
-            if p.prog != Prog::Fixed {
-                self.counters.external_work +=
-                    0.5 * (p.reaction + r1) * (p.prog.u(t1) - p.prog.u(t0));
-            }
-            p.reaction = r1;
-        }
-        self.counters.damping_work += self.alpha * dp2 * dt;
-        self.kinetic = 0.5 * ke2;
-        // safety
-        let supplied = self.counters.external_work + self.counters.initial_energy;
-        self.budget = self.budget.max(supplied);
-        if !self.kinetic.is_finite() {
-            return Err(self.fail_nonfinite());
-        }
-        if self.step > 2 && self.kinetic > 10.0 * self.budget && self.kinetic > 0.0 {
-            let msg = format!(
-                "energy blow-up: kinetic energy {:.3e} J exceeds 10 x the energy supplied so far ({:.3e} J); the explicit step dt = {:.3e} s (safety factor {} x critical estimate {:.3e} s) is unstable",
-                self.kinetic, self.budget, dt, self.stable.safety_factor, self.stable.dt_critical
-            );
-            self.failed = Some(msg.clone());
-            return Err(Error::Solver {
-                step: self.step,
-                time: self.time,
-                element: None,
-                message: msg,
-                hint: "lower solver.safety_factor (at most 1; default 0.7), or stiffen less: raise cohesive.elastic_fraction or lower cohesive.contact_factor".into(),
-            });
-        }
-        Ok(())
     }
 
     /// Slow path: a non-finite kinetic energy; find the first bad node and an element on it.
@@ -996,6 +1007,7 @@ impl Solver {
 
     /// Step until `time >= t_end` (the last step may pass it by less than dt), calling
     /// `stop` every `check_every` steps (and returning [`RunEnd::Stopped`] if it says so).
+    /// The steps between two calls run as one [`Solver::run_steps`] batch (threads).
     pub fn run_until(
         &mut self,
         t_end: f64,
@@ -1003,9 +1015,14 @@ impl Solver {
         stop: &mut dyn FnMut(&Solver) -> bool,
     ) -> Result<RunEnd> {
         let every = check_every.max(1);
-        let eps = 1e-9 * self.stable.dt;
+        let dt = self.stable.dt;
+        let eps = 1e-9 * dt;
         while self.time < t_end - eps {
-            self.step()?;
+            // steps to the next check, and to t_end
+            let to_check = every - self.step % every;
+            let to_end = ((t_end - eps - self.time) / dt).ceil().max(1.0) as u64;
+            let n = to_check.min(to_end);
+            self.run_steps(n)?;
             if self.step % every == 0 && stop(self) {
                 return Ok(RunEnd::Stopped);
             }
@@ -1259,7 +1276,9 @@ impl Solver {
         b += self.coh_loc.capacity() * size_of::<Option<(u32, u32)>>();
         b += self.prescribed.capacity() * size_of::<Prescribed>();
         b += self.tractions.capacity() * size_of::<TractionDof>();
-        b += self.partials.capacity() * 16;
+        b += self.sums.capacity() * std::mem::size_of::<team::ChunkSums>();
+        b += (self.presc_ranges.capacity() + self.trac_ranges.capacity())
+            * size_of::<Range<usize>>();
         b
     }
 
