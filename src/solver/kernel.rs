@@ -10,9 +10,10 @@
 //!   scaled displacement gradient  H_s = (u_1 - u_0) (x) g_1 + (u_2 - u_0) (x) g_2 = s H
 //!   linear:  sigma_s = lambda tr(H_s) I + mu (H_s + H_s^T) = s sigma
 //!            f_a = A t sigma . grad N_a = sigma_s . g_a              (a = 1, 2; f_0 = -f_1 - f_2)
-//!   neo-Hookean: H = H_s / s, F = I + H, J = det F,
+//!   neo-Hookean: the gradients are stored unscaled (s = 1) and the volume V = A t apart:
+//!            H = sum_a u_a (x) grad N_a, F = I + H, J = det F,
 //!            P = mu F + (lambda ln J - mu) / J cof(F)  (cof F = J F^-T)
-//!            f_a = A t P . grad N_a = (s P) . g_a
+//!            f_a = V P . grad N_a
 //! ```
 //!
 //! Forces of a part are accumulated into the part's own buffer covering its node range, so
@@ -142,6 +143,7 @@ impl Part {
         conn: &[[u32; 3]],
         geo: &[TriGeo],
         sc: &[TriScale],
+        vol: &[f64],
         x: &[f64],
         u: &[f64],
         k: &Kern,
@@ -150,10 +152,10 @@ impl Part {
     ) {
         self.f.fill(0.0);
         let r = self.tri.clone();
-        let (conn, geo, sc) = (&conn[r.clone()], &geo[r.clone()], &sc[r]);
+        let (conn, geo, sc, vol) = (&conn[r.clone()], &geo[r.clone()], &sc[r.clone()], &vol[r]);
         let (f, lo, l, m) = (&mut self.f, self.lo, k.lambda, k.mu);
         self.min_j = match (k.neo_hookean, check_j) {
-            (true, _) => tri_neo_hookean(f, lo, conn, geo, sc, u, l, m),
+            (true, _) => tri_neo_hookean(f, lo, conn, geo, vol, u, l, m),
             (false, true) => tri_linear::<true>(f, lo, conn, geo, sc, u, l, m),
             (false, false) => tri_linear::<false>(f, lo, conn, geo, sc, u, l, m),
         };
@@ -241,28 +243,28 @@ fn tri_linear<const CHECK: bool>(
     min_j
 }
 
-/// Neo-Hookean T3 forces (total Lagrangian); returns min J.
+/// Neo-Hookean T3 forces (total Lagrangian; unscaled gradients, volumes `vol`);
+/// returns min J.
 #[allow(clippy::too_many_arguments)]
 fn tri_neo_hookean(
     f: &mut [f64],
     lo: usize,
     conn: &[[u32; 3]],
     geo: &[TriGeo],
-    sc: &[TriScale],
+    vol: &[f64],
     u: &[f64],
     lambda: f64,
     mu: f64,
 ) -> f64 {
     let mut min_j = f64::INFINITY;
-    for ((c, g), sc) in conn.iter().zip(geo).zip(sc) {
+    for ((c, g), &v) in conn.iter().zip(geo).zip(vol) {
         let ([h00, h01, h10, h11], i) = grad_s(c, g, u, lo);
-        let r = sc.inv_s;
-        let (f00, f01, f10, f11) = (1.0 + r * h00, r * h01, r * h10, 1.0 + r * h11);
+        let (f00, f01, f10, f11) = (1.0 + h00, h01, h10, 1.0 + h11);
         let j = f00 * f11 - f01 * f10;
         min_j = if j < min_j { j } else { min_j };
-        // s P = s [mu F + c cof(F)], c = (lambda ln J - mu) / J
-        let cc = sc.s * (lambda * j.ln() - mu) / j;
-        let ms = sc.s * mu;
+        // V P = V [mu F + c cof(F)], c = (lambda ln J - mu) / J
+        let cc = v * (lambda * ln_near_one(j) - mu) / j;
+        let ms = v * mu;
         let p00 = ms * f00 + cc * f11;
         let p01 = ms * f01 - cc * f10;
         let p10 = ms * f10 - cc * f01;
@@ -276,6 +278,33 @@ fn tri_neo_hookean(
         );
     }
     min_j
+}
+
+/// ln x for the neo-Hookean kernel: near 1 (|x - 1| < 1/16, where nearly every element
+/// of a run stays until it stretches a lot) the Taylor series
+/// ln(1 + r) = sum_{n=1}^{12} (-1)^(n+1) r^n / n (truncation error below r^13 / 13, under
+/// 1e-16 relative), evaluated inline by Estrin's scheme; elsewhere `f64::ln`.
+#[inline(always)]
+pub(crate) fn ln_near_one(x: f64) -> f64 {
+    let r = x - 1.0;
+    if r.abs() < 0.0625 {
+        let r2 = r * r;
+        let r4 = r2 * r2;
+        let r8 = r4 * r4;
+        // c_m = (-1)^m / (m + 1), m = 0..11, paired
+        let p01 = 1.0 - r * 0.5;
+        let p23 = 1.0 / 3.0 - r * 0.25;
+        let p45 = 0.2 - r * (1.0 / 6.0);
+        let p67 = 1.0 / 7.0 - r * 0.125;
+        let p89 = 1.0 / 9.0 - r * 0.1;
+        let pab = 1.0 / 11.0 - r * (1.0 / 12.0);
+        let q0 = p01 + p23 * r2;
+        let q1 = p45 + p67 * r2;
+        let q2 = p89 + pab * r2;
+        r * ((q0 + q1 * r4) + q2 * r8)
+    } else {
+        x.ln()
+    }
 }
 
 /// Cohesive forces, nodal (Newton-Cotes) integration at the two node pairs; updates the
@@ -477,5 +506,32 @@ impl Corr<'_> {
         }
         self.ke2 += ke[0] + ke[1];
         self.dp2 += dp[0] + dp[1];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ln_near_one_agrees_with_libm() {
+        let mut x: f64 = 0.2;
+        while x < 5.0 {
+            let (l, want) = (ln_near_one(x), x.ln());
+            assert!(
+                (l - want).abs() <= 4.0 * f64::EPSILON * want.abs(),
+                "ln({x}) = {l}, libm {want}"
+            );
+            x += 1.1e-4;
+        }
+        for d in [1e-12, -1e-9, 3e-6, -0.0624, 0.0624] {
+            let (l, want) = (ln_near_one(1.0 + d), (1.0 + d).ln());
+            assert!(
+                (l - want).abs() <= 4.0 * f64::EPSILON * want.abs(),
+                "ln(1 + {d})"
+            );
+        }
+        assert_eq!(ln_near_one(1.0), 0.0);
+        assert!(ln_near_one(-1.0).is_nan());
     }
 }

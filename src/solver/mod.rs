@@ -237,8 +237,12 @@ pub struct Solver {
     inv_mass: Vec<f64>,
     /// Triangles in solver order (sorted by lowest node).
     conn: Vec<[u32; 3]>,
+    /// s grad N_1, s grad N_2 (s = sqrt(A t) for linear elasticity, 1 for neo-Hookean).
     geo: Vec<TriGeo>,
+    /// s and 1/s.
     sc: Vec<TriScale>,
+    /// Volume A t \[m^3\].
+    vol: Vec<f64>,
     /// Mesh triangle index -> solver position.
     tri_pos: Vec<u32>,
     parts: Vec<Part>,
@@ -313,6 +317,8 @@ impl Solver {
         let mut conn = Vec::with_capacity(order.len());
         let mut geo = Vec::with_capacity(order.len());
         let mut sc = Vec::with_capacity(order.len());
+        let mut vol = Vec::with_capacity(order.len());
+        let neo_hookean = mat.model == MaterialModel::NeoHookean;
         let mut mass = vec![0.0; n];
         let (mut dt_bulk, mut bulk_element) = (f64::INFINITY, 0);
         for (k, &e) in order.iter().enumerate() {
@@ -330,7 +336,12 @@ impl Solver {
                     t3.area
                 )));
             }
-            let s = (t3.area * t).sqrt();
+            let s = if neo_hookean {
+                1.0
+            } else {
+                (t3.area * t).sqrt()
+            };
+            vol.push(t3.area * t);
             geo.push(TriGeo {
                 g: [
                     s * t3.grad[1][0],
@@ -607,6 +618,7 @@ impl Solver {
             conn,
             geo,
             sc,
+            vol,
             tri_pos,
             parts,
             segs,
@@ -615,7 +627,7 @@ impl Solver {
             kern: Kern {
                 lambda,
                 mu,
-                neo_hookean: mat.model == MaterialModel::NeoHookean,
+                neo_hookean,
             },
             law,
             alpha: case.solver.damping,
@@ -759,17 +771,18 @@ impl Solver {
     /// steps finds it a few steps later at a quarter less memory traffic per step. The
     /// neo-Hookean kernel checks every step (it needs ln J).
     fn forces(&mut self) -> Result<()> {
-        let (conn, geo, sc, x, u, k, law) = (
+        let (conn, geo, sc, vol, x, u, k, law) = (
             &self.conn[..],
             &self.geo[..],
             &self.sc[..],
+            &self.vol[..],
             &self.x[..],
             &self.u[..],
             &self.kern,
             &self.law,
         );
         for p in self.parts.iter_mut() {
-            p.forces(conn, geo, sc, x, u, k, law, true);
+            p.forces(conn, geo, sc, vol, x, u, k, law, true);
         }
         let mut min_j = f64::INFINITY;
         for p in &self.parts {
@@ -868,6 +881,7 @@ impl Solver {
             conn: &self.conn,
             geo: &self.geo,
             sc: &self.sc,
+            vol: &self.vol,
             x: &self.x,
             mass: &self.mass,
             inv_mass: &self.inv_mass,
@@ -1112,7 +1126,7 @@ impl Solver {
     /// elements): call it at output steps, not every step.
     pub fn energies(&self) -> Energies {
         let strain: f64 = (0..self.conn.len())
-            .map(|k| self.sed_at(k) * self.sc[k].s * self.sc[k].s)
+            .map(|k| self.sed_at(k) * self.vol[k])
             .sum();
         let mut cohesive_elastic = 0.0;
         for p in &self.parts {
@@ -1268,6 +1282,7 @@ impl Solver {
         b += self.conn.capacity() * size_of::<[u32; 3]>();
         b += self.geo.capacity() * size_of::<TriGeo>();
         b += self.sc.capacity() * size_of::<TriScale>();
+        b += self.vol.capacity() * f;
         b += self.tri_pos.capacity() * 4;
         for p in &self.parts {
             b += p.f.capacity() * f + p.coh.capacity() * size_of::<CohElem>();
