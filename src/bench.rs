@@ -50,6 +50,9 @@ pub struct SolverBenchArgs {
     /// Vertical cohesive interfaces in the structured mesh (cost of a cohesive element).
     #[arg(long, default_value_t = 0)]
     pub interfaces: usize,
+    /// Time-step safety factor (x the critical estimate).
+    #[arg(long, default_value_t = 0.7)]
+    pub safety: f64,
 }
 
 fn model_of(name: &str) -> Result<MaterialModel> {
@@ -127,7 +130,7 @@ fn mesh_from_msh(path: &std::path::Path) -> Result<Mesh> {
     Ok(mesh)
 }
 
-fn bench_case(model: MaterialModel, threads: usize, height: f64) -> Case {
+fn bench_case(model: MaterialModel, threads: usize, safety: f64) -> Case {
     let material = Material {
         model,
         young_modulus: 14.2e9,
@@ -147,7 +150,8 @@ fn bench_case(model: MaterialModel, threads: usize, height: f64) -> Case {
     }];
     let mut s = default_settings();
     s.threads = threads;
-    rectangle_case(1.0, height, 0.075, material, cohesive, loads, s)
+    s.safety_factor = safety;
+    rectangle_case(1.0, 1.0, 0.075, material, cohesive, loads, s)
 }
 
 fn initial_state(mesh: &Mesh, solver: &Solver) -> Result<SolverState> {
@@ -182,8 +186,14 @@ struct Run {
 }
 
 impl Run {
-    fn new(label: String, mesh: &Mesh, model: MaterialModel, threads: usize) -> Result<Run> {
-        let case = bench_case(model, threads, 1.0);
+    fn new(
+        label: String,
+        mesh: &Mesh,
+        model: MaterialModel,
+        threads: usize,
+        safety: f64,
+    ) -> Result<Run> {
+        let case = bench_case(model, threads, safety);
         let mut solver = Solver::new(mesh, &case)?;
         let start = initial_state(mesh, &solver)?;
         solver.set_state(&start)?;
@@ -246,6 +256,7 @@ pub fn solver_command(args: &SolverBenchArgs) -> Result<()> {
         &mesh,
         model,
         args.threads,
+        args.safety,
     )?];
     if let Some(k2) = args.compare_threads {
         runs.push(Run::new(
@@ -253,6 +264,7 @@ pub fn solver_command(args: &SolverBenchArgs) -> Result<()> {
             &mesh,
             model,
             k2,
+            args.safety,
         )?);
     }
     if args.compare_material {
@@ -265,6 +277,7 @@ pub fn solver_command(args: &SolverBenchArgs) -> Result<()> {
             &mesh,
             other,
             args.threads,
+            args.safety,
         )?);
     }
     let free_mesh;
@@ -275,6 +288,7 @@ pub fn solver_command(args: &SolverBenchArgs) -> Result<()> {
             &free_mesh,
             model,
             args.threads,
+            args.safety,
         )?);
     }
     let s0 = &runs[0].solver;
