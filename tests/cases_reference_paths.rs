@@ -5,10 +5,13 @@
 //! Hausdorff distance between the crack polylines.
 //!
 //! Tolerance: 2 x size_tip of the case. The run is deterministic on one machine (gmsh with
-//! one thread gives byte-identical meshes; the solver's sums have a fixed order), so the
-//! tolerance only has to cover floating-point differences between builds and machines.
-//! One tip element is the resolution of a path on its mesh; a difference larger than two
-//! means a different path, not round-off.
+//! one thread gives byte-identical meshes; the solver's sums have a fixed order, and 1 and
+//! 2 threads are bit-identical), so the tolerance only has to cover floating-point
+//! differences between builds; one tip element is the resolution of a path on its mesh, and
+//! a difference beyond two means a different path. The paths are sensitive: replacing
+//! libm's ln by an inline one in the neo-Hookean kernel moved the gelatin path by 0.55 mm
+//! (11 tip sizes, Hausdorff; 0.14 mm mean). A change meant to move the paths regenerates
+//! the references deliberately with `scripts/update_reference_paths.sh`.
 //!
 //! ```text
 //!   case.json ──► run ──► path.json ──► hausdorff(path, reference_path) <= 2 h_tip
