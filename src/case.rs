@@ -287,7 +287,8 @@ pub struct PropagationFile {
     pub criterion: Option<Criterion>,
     /// Half-width of theta_Range \[deg\]. Default 70.5 (arccos(1/3)).
     pub theta_range: Option<f64>,
-    /// Sampling-ring radii \[m\]. Default: 1, 2, 3 x mesh.size_tip.
+    /// Sampling-ring radii \[m\]. Default: 4, 6, 8 x mesh.size_tip (closer rings scatter
+    /// the angles on unstructured meshes: tests/direction_williams_field.rs).
     pub ring_radii: Option<Vec<f64>>,
     /// Angular resolution of the ring sampling \[deg\]. Default 0.5.
     pub angle_step: Option<f64>,
@@ -924,7 +925,7 @@ impl Case {
         let ring_radii = p
             .ring_radii
             .clone()
-            .unwrap_or_else(|| vec![size_tip, 2.0 * size_tip, 3.0 * size_tip]);
+            .unwrap_or_else(|| vec![4.0 * size_tip, 6.0 * size_tip, 8.0 * size_tip]);
         if ring_radii.is_empty() {
             return Err(c.err("propagation.ring_radii", "expected at least one radius"));
         }
@@ -1035,7 +1036,8 @@ mod tests {
     #[test]
     fn minimal_case_gets_documented_defaults() {
         let c = parse(MINIMAL).unwrap();
-        assert_eq!(c.propagation.ring_radii, vec![0.01, 0.02, 0.03]);
+        assert_eq!(c.propagation.ring_radii, vec![0.04, 0.06, 0.08]);
+        assert_eq!(c.propagation.trigger_radius, 0.04);
         assert!((c.propagation.theta_range_rad.to_degrees() - 70.5).abs() < 1e-12);
         assert_eq!(c.propagation.trigger, Trigger::Stress(1e6));
         assert_eq!(c.geometry.cracks[0].cohesive, vec![false]);
