@@ -144,7 +144,14 @@ impl Bilinear {
     /// returns the updated history too.
     #[inline]
     pub fn traction(&self, dn: f64, dt: f64, delta_max: f64) -> Traction {
-        let dm = delta_max.max(self.effective(dn, dt));
+        // compare squares: the square root only when the history grows
+        let p = dn.max(0.0);
+        let e2 = p * p + self.beta2 * dt * dt;
+        let dm = if e2 > delta_max * delta_max {
+            e2.sqrt()
+        } else {
+            delta_max
+        };
         let ks = self.secant(dm);
         let normal = if dn >= 0.0 {
             ks * dn

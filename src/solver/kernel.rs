@@ -57,8 +57,9 @@ pub(crate) struct CohElem {
     pub dofs: [u32; 4],
     /// Weight of each integration point: reference length / 2 x thickness \[m^2\].
     pub w: f64,
-    /// Reference unit tangent m0 -> m1 (used when the current mid-plane degenerates).
-    pub t_ref: [f64; 2],
+    /// Reference edge vector X(m1) - X(m0) \[m\] (the faces coincide in the reference
+    /// configuration, X(p_k) = X(m_k), so the current geometry needs only u).
+    pub e_ref: [f64; 2],
     /// History: maximum effective separation at node pairs 0 and 1 \[m\].
     pub dmax: [f64; 2],
     /// Index of the mesh pair.
@@ -71,34 +72,27 @@ pub(crate) struct CohElem {
 /// (normal, tangential) components of x(p_k) - x(m_k) \[m\], on the normal of the current
 /// mid-plane (the line through the midpoints of m_k p_k), and that frame (t, n).
 #[inline(always)]
-pub(crate) fn cohesive_opening(
-    c: &CohElem,
-    x: &[f64],
-    u: &[f64],
-) -> ([[f64; 2]; 2], [f64; 2], [f64; 2]) {
-    let pos = |d: u32| {
-        let i = d as usize;
-        [x[i] + u[i], x[i + 1] + u[i + 1]]
-    };
-    let (m0, m1, p0, p1) = (
-        pos(c.dofs[0]),
-        pos(c.dofs[1]),
-        pos(c.dofs[2]),
-        pos(c.dofs[3]),
-    );
+pub(crate) fn cohesive_opening(c: &CohElem, u: &[f64]) -> ([[f64; 2]; 2], [f64; 2], [f64; 2]) {
+    let [m0, m1, p0, p1] = c.dofs.map(|d| d as usize);
+    debug_assert!(m0.max(m1).max(p0).max(p1) + 1 < u.len());
+    // SAFETY: `Solver::new` checks every pair node against the node count (u has 2 n).
+    let at = |k: usize| unsafe { *u.get_unchecked(k) };
+    // mid-plane tangent: X(m1) - X(m0) + (u(m1) + u(p1) - u(m0) - u(p0)) / 2
     let tv = [
-        0.5 * (m1[0] + p1[0] - m0[0] - p0[0]),
-        0.5 * (m1[1] + p1[1] - m0[1] - p0[1]),
+        c.e_ref[0] + 0.5 * (at(m1) + at(p1) - at(m0) - at(p0)),
+        c.e_ref[1] + 0.5 * (at(m1 + 1) + at(p1 + 1) - at(m0 + 1) - at(p0 + 1)),
     ];
-    let l = (tv[0] * tv[0] + tv[1] * tv[1]).sqrt();
-    let t = if l > 1e-300 {
-        [tv[0] / l, tv[1] / l]
+    let l2 = tv[0] * tv[0] + tv[1] * tv[1];
+    let t = if l2 > 1e-300 {
+        let inv = 1.0 / l2.sqrt();
+        [tv[0] * inv, tv[1] * inv]
     } else {
-        c.t_ref
+        let inv = 1.0 / (c.e_ref[0] * c.e_ref[0] + c.e_ref[1] * c.e_ref[1]).sqrt();
+        [c.e_ref[0] * inv, c.e_ref[1] * inv]
     };
     let n = [-t[1], t[0]];
-    let d0 = [p0[0] - m0[0], p0[1] - m0[1]];
-    let d1 = [p1[0] - m1[0], p1[1] - m1[1]];
+    let d0 = [at(p0) - at(m0), at(p0 + 1) - at(m0 + 1)];
+    let d1 = [at(p1) - at(m1), at(p1 + 1) - at(m1 + 1)];
     (
         [
             [d0[0] * n[0] + d0[1] * n[1], d0[0] * t[0] + d0[1] * t[1]],
@@ -144,7 +138,6 @@ impl Part {
         geo: &[TriGeo],
         sc: &[TriScale],
         vol: &[f64],
-        x: &[f64],
         u: &[f64],
         k: &Kern,
         law: &Bilinear,
@@ -159,7 +152,7 @@ impl Part {
             (false, true) => tri_linear::<true>(f, lo, conn, geo, sc, u, l, m),
             (false, false) => tri_linear::<false>(f, lo, conn, geo, sc, u, l, m),
         };
-        self.dissipated = cohesive_forces(&mut self.f, self.lo, &mut self.coh, x, u, law);
+        self.dissipated = cohesive_forces(&mut self.f, self.lo, &mut self.coh, u, law);
     }
 }
 
@@ -320,7 +313,6 @@ fn cohesive_forces(
     f: &mut [f64],
     lo: usize,
     coh: &mut [CohElem],
-    x: &[f64],
     u: &[f64],
     law: &Bilinear,
 ) -> f64 {
@@ -329,20 +321,27 @@ fn cohesive_forces(
         if c.removed {
             continue;
         }
-        let (d, t, n) = cohesive_opening(c, x, u);
+        let (d, t, n) = cohesive_opening(c, u);
         for k in 0..2 {
             let tr = law.traction(d[k][0], d[k][1], c.dmax[k]);
             if tr.delta_max > c.dmax[k] {
-                dissipated += c.w * (law.dissipated(tr.delta_max) - law.dissipated(c.dmax[k]));
+                if tr.delta_max > law.delta_0 {
+                    dissipated += c.w * (law.dissipated(tr.delta_max) - law.dissipated(c.dmax[k]));
+                }
                 c.dmax[k] = tr.delta_max;
             }
             let fx = c.w * (tr.normal * n[0] + tr.tangential * t[0]);
             let fy = c.w * (tr.normal * n[1] + tr.tangential * t[1]);
             let (m, p) = (c.dofs[k] as usize - lo, c.dofs[2 + k] as usize - lo);
-            f[p] += fx;
-            f[p + 1] += fy;
-            f[m] -= fx;
-            f[m + 1] -= fy;
+            debug_assert!(m.max(p) + 1 < f.len());
+            // SAFETY: the part's buffer spans the dofs of all nodes of its cohesive
+            // elements (`Solver::new` extends the range to them).
+            unsafe {
+                *f.get_unchecked_mut(p) += fx;
+                *f.get_unchecked_mut(p + 1) += fy;
+                *f.get_unchecked_mut(m) -= fx;
+                *f.get_unchecked_mut(m + 1) -= fy;
+            }
         }
         if c.dmax[0] >= law.delta_f && c.dmax[1] >= law.delta_f {
             c.removed = true;

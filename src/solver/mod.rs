@@ -29,8 +29,20 @@
 //! [`Solver::reset_energy_reference`]).
 //!
 //! Safety: every step checks the kinetic energy for NaN/Inf and against 10 x the largest
-//! energy supplied so far (a growing unstable mode), and every element pass checks J > 0.
-//! A failed solver refuses to step or to hand out its state.
+//! energy supplied so far (a growing unstable mode), and the element pass checks J > 0
+//! (every step for neo-Hookean, every [`LINEAR_J_CHECK_EVERY`] steps for linear
+//! elasticity). A failed solver refuses to step or to hand out its state.
+//!
+//! Threads: [`Solver::run_steps`] and [`Solver::run_until`] run the steps with a team of
+//! `solver.threads` threads (at most 4) meeting at spin barriers (see [`team`]);
+//! [`Solver::step`] runs one step on the calling thread. The elements are split into 4
+//! fixed parts whatever the thread count, so 1, 2 and 4 threads give bit-identical
+//! results (tested in `tests/solver_threads.rs`).
+//!
+//! Memory layout: per triangle 12 bytes of connectivity, 32 bytes of scaled gradients
+//! (all the linear kernel streams), 16 bytes of scale and 8 of volume, 4 of index; per
+//! node u, v, a, x (flat), mass and 1/mass, plus the per-part force buffers. The bench
+//! prints the total (about 120 bytes per triangle on plate_92k).
 
 mod kernel;
 mod team;
@@ -449,7 +461,7 @@ impl Solver {
             parts[kp].coh.push(CohElem {
                 dofs: pr.nodes.map(|i| 2 * i),
                 w,
-                t_ref: [(m1[0] - m0[0]) / l, (m1[1] - m0[1]) / l],
+                e_ref: [m1[0] - m0[0], m1[1] - m0[1]],
                 dmax: [0.0; 2],
                 pair: ip as u32,
                 removed: false,
@@ -771,18 +783,17 @@ impl Solver {
     /// steps finds it a few steps later at a quarter less memory traffic per step. The
     /// neo-Hookean kernel checks every step (it needs ln J).
     fn forces(&mut self) -> Result<()> {
-        let (conn, geo, sc, vol, x, u, k, law) = (
+        let (conn, geo, sc, vol, u, k, law) = (
             &self.conn[..],
             &self.geo[..],
             &self.sc[..],
             &self.vol[..],
-            &self.x[..],
             &self.u[..],
             &self.kern,
             &self.law,
         );
         for p in self.parts.iter_mut() {
-            p.forces(conn, geo, sc, vol, x, u, k, law, true);
+            p.forces(conn, geo, sc, vol, u, k, law, true);
         }
         let mut min_j = f64::INFINITY;
         for p in &self.parts {
@@ -882,7 +893,6 @@ impl Solver {
             geo: &self.geo,
             sc: &self.sc,
             vol: &self.vol,
-            x: &self.x,
             mass: &self.mass,
             inv_mass: &self.inv_mass,
             segs: &self.segs,
@@ -1134,7 +1144,7 @@ impl Solver {
                 if c.removed {
                     continue;
                 }
-                let (d, _, _) = kernel::cohesive_opening(c, &self.x, &self.u);
+                let (d, _, _) = kernel::cohesive_opening(c, &self.u);
                 for k in 0..2 {
                     cohesive_elastic += c.w * self.law.stored(d[k][0], d[k][1], c.dmax[k]);
                 }
@@ -1248,7 +1258,7 @@ impl Solver {
     pub fn cohesive_probe(&self, pair: usize) -> Option<CohesiveProbe> {
         let (kp, i) = (*self.coh_loc.get(pair)?)?;
         let c = &self.parts[kp as usize].coh[i as usize];
-        let (d, _, n) = kernel::cohesive_opening(c, &self.x, &self.u);
+        let (d, _, n) = kernel::cohesive_opening(c, &self.u);
         let mut traction = [[0.0; 2]; 2];
         let mut damage = [1.0; 2];
         if !c.removed {
