@@ -57,8 +57,8 @@ pub(crate) struct CohElem {
     pub dofs: [u32; 4],
     /// Weight of each integration point: reference length / 2 x thickness \[m^2\].
     pub w: f64,
-    /// Reference edge vector X(m1) - X(m0) \[m\] (the faces coincide in the reference
-    /// configuration, X(p_k) = X(m_k), so the current geometry needs only u).
+    /// Reference edge vector X(m1) - X(m0) \[m\] (its direction is the tangent used when
+    /// the current mid-plane degenerates to a point).
     pub e_ref: [f64; 2],
     /// History: maximum effective separation at node pairs 0 and 1 \[m\].
     pub dmax: [f64; 2],
@@ -72,27 +72,46 @@ pub(crate) struct CohElem {
 /// (normal, tangential) components of x(p_k) - x(m_k) \[m\], on the normal of the current
 /// mid-plane (the line through the midpoints of m_k p_k), and that frame (t, n).
 #[inline(always)]
-pub(crate) fn cohesive_opening(c: &CohElem, u: &[f64]) -> ([[f64; 2]; 2], [f64; 2], [f64; 2]) {
-    let [m0, m1, p0, p1] = c.dofs.map(|d| d as usize);
-    debug_assert!(m0.max(m1).max(p0).max(p1) + 1 < u.len());
-    // SAFETY: `Solver::new` checks every pair node against the node count (u has 2 n).
-    let at = |k: usize| unsafe { *u.get_unchecked(k) };
-    // mid-plane tangent: X(m1) - X(m0) + (u(m1) + u(p1) - u(m0) - u(p0)) / 2
+pub(crate) fn cohesive_opening(
+    c: &CohElem,
+    x: &[f64],
+    u: &[f64],
+) -> ([[f64; 2]; 2], [f64; 2], [f64; 2]) {
+    debug_assert!(c
+        .dofs
+        .iter()
+        .all(|&d| d as usize + 1 < u.len() && u.len() == x.len()));
+    let pos = |d: u32| {
+        let i = d as usize;
+        // SAFETY: `Solver::new` checks every pair node against the node count (x and u
+        // have 2 n entries).
+        unsafe {
+            [
+                x.get_unchecked(i) + u.get_unchecked(i),
+                x.get_unchecked(i + 1) + u.get_unchecked(i + 1),
+            ]
+        }
+    };
+    let (m0, m1, p0, p1) = (
+        pos(c.dofs[0]),
+        pos(c.dofs[1]),
+        pos(c.dofs[2]),
+        pos(c.dofs[3]),
+    );
     let tv = [
-        c.e_ref[0] + 0.5 * (at(m1) + at(p1) - at(m0) - at(p0)),
-        c.e_ref[1] + 0.5 * (at(m1 + 1) + at(p1 + 1) - at(m0 + 1) - at(p0 + 1)),
+        0.5 * (m1[0] + p1[0] - m0[0] - p0[0]),
+        0.5 * (m1[1] + p1[1] - m0[1] - p0[1]),
     ];
-    let l2 = tv[0] * tv[0] + tv[1] * tv[1];
-    let t = if l2 > 1e-300 {
-        let inv = 1.0 / l2.sqrt();
-        [tv[0] * inv, tv[1] * inv]
+    let l = (tv[0] * tv[0] + tv[1] * tv[1]).sqrt();
+    let t = if l > 1e-300 {
+        [tv[0] / l, tv[1] / l]
     } else {
         let inv = 1.0 / (c.e_ref[0] * c.e_ref[0] + c.e_ref[1] * c.e_ref[1]).sqrt();
         [c.e_ref[0] * inv, c.e_ref[1] * inv]
     };
     let n = [-t[1], t[0]];
-    let d0 = [at(p0) - at(m0), at(p0 + 1) - at(m0 + 1)];
-    let d1 = [at(p1) - at(m1), at(p1 + 1) - at(m1 + 1)];
+    let d0 = [p0[0] - m0[0], p0[1] - m0[1]];
+    let d1 = [p1[0] - m1[0], p1[1] - m1[1]];
     (
         [
             [d0[0] * n[0] + d0[1] * n[1], d0[0] * t[0] + d0[1] * t[1]],
@@ -138,6 +157,7 @@ impl Part {
         geo: &[TriGeo],
         sc: &[TriScale],
         vol: &[f64],
+        x: &[f64],
         u: &[f64],
         k: &Kern,
         law: &Bilinear,
@@ -152,7 +172,7 @@ impl Part {
             (false, true) => tri_linear::<true>(f, lo, conn, geo, sc, u, l, m),
             (false, false) => tri_linear::<false>(f, lo, conn, geo, sc, u, l, m),
         };
-        self.dissipated = cohesive_forces(&mut self.f, self.lo, &mut self.coh, u, law);
+        self.dissipated = cohesive_forces(&mut self.f, self.lo, &mut self.coh, x, u, law);
     }
 }
 
@@ -313,6 +333,7 @@ fn cohesive_forces(
     f: &mut [f64],
     lo: usize,
     coh: &mut [CohElem],
+    x: &[f64],
     u: &[f64],
     law: &Bilinear,
 ) -> f64 {
@@ -321,7 +342,7 @@ fn cohesive_forces(
         if c.removed {
             continue;
         }
-        let (d, t, n) = cohesive_opening(c, u);
+        let (d, t, n) = cohesive_opening(c, x, u);
         for k in 0..2 {
             let tr = law.traction(d[k][0], d[k][1], c.dmax[k]);
             if tr.delta_max > c.dmax[k] {

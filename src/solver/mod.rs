@@ -783,17 +783,18 @@ impl Solver {
     /// steps finds it a few steps later at a quarter less memory traffic per step. The
     /// neo-Hookean kernel checks every step (it needs ln J).
     fn forces(&mut self) -> Result<()> {
-        let (conn, geo, sc, vol, u, k, law) = (
+        let (conn, geo, sc, vol, x, u, k, law) = (
             &self.conn[..],
             &self.geo[..],
             &self.sc[..],
             &self.vol[..],
+            &self.x[..],
             &self.u[..],
             &self.kern,
             &self.law,
         );
         for p in self.parts.iter_mut() {
-            p.forces(conn, geo, sc, vol, u, k, law, true);
+            p.forces(conn, geo, sc, vol, x, u, k, law, true);
         }
         let mut min_j = f64::INFINITY;
         for p in &self.parts {
@@ -893,6 +894,7 @@ impl Solver {
             geo: &self.geo,
             sc: &self.sc,
             vol: &self.vol,
+            x: &self.x,
             mass: &self.mass,
             inv_mass: &self.inv_mass,
             segs: &self.segs,
@@ -1144,7 +1146,7 @@ impl Solver {
                 if c.removed {
                     continue;
                 }
-                let (d, _, _) = kernel::cohesive_opening(c, &self.u);
+                let (d, _, _) = kernel::cohesive_opening(c, &self.x, &self.u);
                 for k in 0..2 {
                     cohesive_elastic += c.w * self.law.stored(d[k][0], d[k][1], c.dmax[k]);
                 }
@@ -1258,7 +1260,7 @@ impl Solver {
     pub fn cohesive_probe(&self, pair: usize) -> Option<CohesiveProbe> {
         let (kp, i) = (*self.coh_loc.get(pair)?)?;
         let c = &self.parts[kp as usize].coh[i as usize];
-        let (d, _, n) = kernel::cohesive_opening(c, &self.u);
+        let (d, _, n) = kernel::cohesive_opening(c, &self.x, &self.u);
         let mut traction = [[0.0; 2]; 2];
         let mut damage = [1.0; 2];
         if !c.removed {

@@ -79,6 +79,7 @@ pub(crate) struct Fixed<'a> {
     pub geo: &'a [TriGeo],
     pub sc: &'a [TriScale],
     pub vol: &'a [f64],
+    pub x: &'a [f64],
     pub mass: &'a [f64],
     pub inv_mass: &'a [f64],
     pub segs: &'a [Vec<Segment>],
@@ -179,7 +180,7 @@ pub(crate) unsafe fn phase_b(f: &Fixed, r: &Raw, ctl: &Control, own: Range<usize
     let check = ctl.check_j.load(Ordering::Relaxed);
     for k in own {
         let p = &mut *r.parts.add(k);
-        p.forces(f.conn, f.geo, f.sc, f.vol, u, &f.kern, &f.law, check);
+        p.forces(f.conn, f.geo, f.sc, f.vol, f.x, u, &f.kern, &f.law, check);
     }
 }
 
