@@ -57,8 +57,9 @@ pub(crate) struct CohElem {
     pub dofs: [u32; 4],
     /// Weight of each integration point: reference length / 2 x thickness \[m^2\].
     pub w: f64,
-    /// Reference unit tangent m0 -> m1 (used when the current mid-plane degenerates).
-    pub t_ref: [f64; 2],
+    /// Reference edge vector X(m1) - X(m0) \[m\] (its direction is the tangent used when
+    /// the current mid-plane degenerates to a point).
+    pub e_ref: [f64; 2],
     /// History: maximum effective separation at node pairs 0 and 1 \[m\].
     pub dmax: [f64; 2],
     /// Index of the mesh pair.
@@ -76,9 +77,20 @@ pub(crate) fn cohesive_opening(
     x: &[f64],
     u: &[f64],
 ) -> ([[f64; 2]; 2], [f64; 2], [f64; 2]) {
+    debug_assert!(c
+        .dofs
+        .iter()
+        .all(|&d| d as usize + 1 < u.len() && u.len() == x.len()));
     let pos = |d: u32| {
         let i = d as usize;
-        [x[i] + u[i], x[i + 1] + u[i + 1]]
+        // SAFETY: `Solver::new` checks every pair node against the node count (x and u
+        // have 2 n entries).
+        unsafe {
+            [
+                x.get_unchecked(i) + u.get_unchecked(i),
+                x.get_unchecked(i + 1) + u.get_unchecked(i + 1),
+            ]
+        }
     };
     let (m0, m1, p0, p1) = (
         pos(c.dofs[0]),
@@ -94,7 +106,8 @@ pub(crate) fn cohesive_opening(
     let t = if l > 1e-300 {
         [tv[0] / l, tv[1] / l]
     } else {
-        c.t_ref
+        let inv = 1.0 / (c.e_ref[0] * c.e_ref[0] + c.e_ref[1] * c.e_ref[1]).sqrt();
+        [c.e_ref[0] * inv, c.e_ref[1] * inv]
     };
     let n = [-t[1], t[0]];
     let d0 = [p0[0] - m0[0], p0[1] - m0[1]];
@@ -333,16 +346,23 @@ fn cohesive_forces(
         for k in 0..2 {
             let tr = law.traction(d[k][0], d[k][1], c.dmax[k]);
             if tr.delta_max > c.dmax[k] {
-                dissipated += c.w * (law.dissipated(tr.delta_max) - law.dissipated(c.dmax[k]));
+                if tr.delta_max > law.delta_0 {
+                    dissipated += c.w * (law.dissipated(tr.delta_max) - law.dissipated(c.dmax[k]));
+                }
                 c.dmax[k] = tr.delta_max;
             }
             let fx = c.w * (tr.normal * n[0] + tr.tangential * t[0]);
             let fy = c.w * (tr.normal * n[1] + tr.tangential * t[1]);
             let (m, p) = (c.dofs[k] as usize - lo, c.dofs[2 + k] as usize - lo);
-            f[p] += fx;
-            f[p + 1] += fy;
-            f[m] -= fx;
-            f[m + 1] -= fy;
+            debug_assert!(m.max(p) + 1 < f.len());
+            // SAFETY: the part's buffer spans the dofs of all nodes of its cohesive
+            // elements (`Solver::new` extends the range to them).
+            unsafe {
+                *f.get_unchecked_mut(p) += fx;
+                *f.get_unchecked_mut(p + 1) += fy;
+                *f.get_unchecked_mut(m) -= fx;
+                *f.get_unchecked_mut(m + 1) -= fy;
+            }
         }
         if c.dmax[0] >= law.delta_f && c.dmax[1] >= law.delta_f {
             c.removed = true;

@@ -29,8 +29,20 @@
 //! [`Solver::reset_energy_reference`]).
 //!
 //! Safety: every step checks the kinetic energy for NaN/Inf and against 10 x the largest
-//! energy supplied so far (a growing unstable mode), and every element pass checks J > 0.
-//! A failed solver refuses to step or to hand out its state.
+//! energy supplied so far (a growing unstable mode), and the element pass checks J > 0
+//! (every step for neo-Hookean, every [`LINEAR_J_CHECK_EVERY`] steps for linear
+//! elasticity). A failed solver refuses to step or to hand out its state.
+//!
+//! Threads: [`Solver::run_steps`] and [`Solver::run_until`] run the steps with a team of
+//! `solver.threads` threads (at most 4) meeting at spin barriers (see [`team`]);
+//! [`Solver::step`] runs one step on the calling thread. The elements are split into 4
+//! fixed parts whatever the thread count, so 1, 2 and 4 threads give bit-identical
+//! results (tested in `tests/solver_threads.rs`).
+//!
+//! Memory layout: per triangle 12 bytes of connectivity, 32 bytes of scaled gradients
+//! (all the linear kernel streams), 16 bytes of scale and 8 of volume, 4 of index; per
+//! node u, v, a, x (flat), mass and 1/mass, plus the per-part force buffers. The bench
+//! prints the total (about 120 bytes per triangle on plate_92k).
 
 mod kernel;
 mod team;
@@ -449,7 +461,7 @@ impl Solver {
             parts[kp].coh.push(CohElem {
                 dofs: pr.nodes.map(|i| 2 * i),
                 w,
-                t_ref: [(m1[0] - m0[0]) / l, (m1[1] - m0[1]) / l],
+                e_ref: [m1[0] - m0[0], m1[1] - m0[1]],
                 dmax: [0.0; 2],
                 pair: ip as u32,
                 removed: false,
