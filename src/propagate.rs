@@ -27,32 +27,6 @@ use crate::pipeline::{self, Meshed};
 use crate::solver::{Energies, RunEnd, Solver, SolverState};
 use crate::{geometry, gmsh, mapping};
 
-/// Energies in `summary.json` \[J\] (a copy of [`Energies`]).
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct EnergyRecord {
-    pub external_work: f64,
-    pub strain: f64,
-    pub kinetic: f64,
-    pub cohesive_dissipated: f64,
-    pub cohesive_elastic: f64,
-    pub damping_work: f64,
-    pub balance_error: f64,
-}
-
-impl From<Energies> for EnergyRecord {
-    fn from(e: Energies) -> Self {
-        EnergyRecord {
-            external_work: e.external_work,
-            strain: e.strain,
-            kinetic: e.kinetic,
-            cohesive_dissipated: e.cohesive_dissipated,
-            cohesive_elastic: e.cohesive_elastic,
-            damping_work: e.damping_work,
-            balance_error: e.balance_error,
-        }
-    }
-}
-
 /// Options of a run that do not belong in the case file.
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
@@ -176,7 +150,7 @@ pub struct RunSummary {
     pub max_energy_balance_error: f64,
     /// Kinetic / strain energy ratio just before the first trigger \[-\].
     pub kinetic_strain_ratio_first_trigger: Option<f64>,
-    pub final_energies: Option<EnergyRecord>,
+    pub final_energies: Option<Energies>,
     pub time_step_s: Vec<f64>,
     pub solver_steps: u64,
     pub remeshes: Vec<RemeshRecord>,
@@ -317,7 +291,7 @@ impl Run<'_> {
             self.write_step(k, &meshed, &solver)?;
             self.summary.iterations = k + 1;
             let e = solver.energies();
-            self.summary.final_energies = Some(e.into());
+            self.summary.final_energies = Some(e);
             self.summary.energy_balance_error = e.balance_error;
             let tips = match end {
                 SolveEnd::EndOfLoad => return Ok(Stop::EndOfLoad),
