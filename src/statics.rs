@@ -88,6 +88,66 @@ impl<'a> StaticProblem<'a> {
         }
     }
 
+    /// The case's loads at time `t` \[s\] on `mesh`, linear elastic with the case's E and
+    /// nu (for a neo-Hookean case: its small-strain moduli). Fixed components are zero;
+    /// prescribed displacements are `velocity x ramp_displacement(t, ramp_time)`; tractions
+    /// `traction x ramp_factor(t, ramp_time)` on the group's edges. Where a node is both
+    /// fixed and displaced, fixed wins (as in the explicit solver). No cohesive springs:
+    /// add them to [`Self::springs`].
+    pub fn from_case(mesh: &'a Mesh, case: &crate::case::Case, t: f64) -> Result<Self> {
+        use crate::case::{ramp_displacement, ramp_factor, Load};
+        let mut prob = StaticProblem::new(
+            mesh,
+            case.material.lambda(),
+            case.material.mu(),
+            case.thickness,
+        );
+        let mut fixed: Vec<usize> = Vec::new();
+        for (il, load) in case.loads.iter().enumerate() {
+            let name = load.boundary();
+            let g = mesh.group(name).ok_or_else(|| {
+                Error::StaticSolve(format!(
+                    "loads[{il}] acts on boundary `{name}`, but the mesh has no group of that name"
+                ))
+            })?;
+            match load {
+                Load::Fixed { components, .. } => {
+                    for &v in &g.nodes {
+                        for c in components {
+                            fixed.push(2 * v as usize + c.index());
+                        }
+                    }
+                }
+                Load::Displacement {
+                    component,
+                    velocity,
+                    ramp_time,
+                    ..
+                } => {
+                    let u = velocity * ramp_displacement(t, *ramp_time);
+                    for &v in &g.nodes {
+                        prob.prescribed
+                            .push((2 * v as usize + component.index(), u));
+                    }
+                }
+                Load::Traction {
+                    traction,
+                    ramp_time,
+                    ..
+                } => {
+                    let f = ramp_factor(t, *ramp_time);
+                    for e in &g.edges {
+                        prob.edge_tractions
+                            .push((*e, [f * traction[0], f * traction[1]]));
+                    }
+                }
+            }
+        }
+        // Fixed last, so it overrides a displacement on the same dof.
+        prob.prescribed.extend(fixed.into_iter().map(|d| (d, 0.0)));
+        Ok(prob)
+    }
+
     /// Prescribe displacement `value` \[m\] of `component` (0 = x, 1 = y) at `node`.
     pub fn fix(&mut self, node: usize, component: usize, value: f64) -> &mut Self {
         self.prescribed.push((2 * node + component, value));

@@ -110,20 +110,27 @@ fn remesh_after_one_increment_maps_linear_jump_and_energy() {
         "{old_faces} old, {new_faces} new face nodes"
     );
 
-    // Energy: linear static solution on A (bottom fixed, top up by 10 um), mapped to B.
+    // Energy: linear static solution on A under the case's loads, mapped to B.
     let m = case.material;
     let (lambda, mu) = (m.lambda(), m.mu());
+    // The case's own loads (StaticProblem::from_case) at t = 2 ms, early in the velocity
+    // ramp; the solve is linear, so the relative energy change does not depend on the level.
+    let t = 0.002;
     let solve = |mesh: &Mesh| {
-        let mut prob = StaticProblem::new(mesh, lambda, mu, case.thickness);
-        for &v in &mesh.group("bottom").expect("bottom").nodes {
-            prob.fix(v as usize, 0, 0.0).fix(v as usize, 1, 0.0);
-        }
-        for &v in &mesh.group("top").expect("top").nodes {
-            prob.fix(v as usize, 1, 1e-5);
-        }
-        prob.solve().expect("solve")
+        StaticProblem::from_case(mesh, &case, t)
+            .expect("loads")
+            .solve()
+            .expect("solve")
     };
     let ua = solve(&a);
+    let top = a.group("top").expect("top").nodes[0] as usize;
+    let bottom = a.group("bottom").expect("bottom").nodes[0] as usize;
+    let u_top = 0.005 * tearpath::case::ramp_displacement(t, 0.05);
+    assert!(
+        (ua[2 * top + 1] - u_top).abs() < 1e-15
+            && ua[2 * bottom] == 0.0
+            && ua[2 * bottom + 1] == 0.0
+    );
     let wa = linear_strain_energy(&a, lambda, mu, case.thickness, &ua);
     let ub = map_nodal(&a, &b, &ua, 2).expect("map u");
     let wb = linear_strain_energy(&b, lambda, mu, case.thickness, &ub);
