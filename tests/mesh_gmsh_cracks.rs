@@ -25,7 +25,7 @@
 
 use std::process::Command;
 
-use tearpath::case::{Crack, CrackEnd, Geometry, Point};
+use tearpath::case::{Crack, CrackEnd, Geometry, Hole, Point};
 use tearpath::mesh::check::check;
 use tearpath::mesh::msh::{read_msh, write_msh};
 use tearpath::mesh::split::split_cracks;
@@ -39,9 +39,10 @@ struct Sizes {
     far: f64,
 }
 
-/// Write a .geo for `outer` (CCW) with `cracks`; every outer edge i is the physical curve
-/// `edge_<i>` (split at mouths, the pieces keep the name), corner 0 is the point `corner`.
-fn geo(outer: &[Point], cracks: &[Crack], s: &Sizes) -> String {
+/// Write a .geo for `outer` (CCW) with circular `holes` (centre, radius) and `cracks`; every
+/// outer edge i is the physical curve `edge_<i>` (split at mouths, the pieces keep the
+/// name), hole k is `hole_<k>`, corner 0 is the point `corner`.
+fn geo(outer: &[Point], holes: &[(Point, f64)], cracks: &[Crack], s: &Sizes) -> String {
     let mut g = String::from(
         "Geometry.AutoCoherence = 0;\nGeneral.NumThreads = 1;\nMesh.Algorithm = 6;\n\
          Mesh.MshFileVersion = 2.2;\nMesh.SaveAll = 0;\nMesh.MeshSizeExtendFromBoundary = 0;\n\
@@ -91,14 +92,45 @@ fn geo(outer: &[Point], cracks: &[Crack], s: &Sizes) -> String {
         edge_lines[a.0].push(lid);
     }
     let all: Vec<String> = (1..=lid).map(|l| l.to_string()).collect();
-    g.push_str(&format!(
-        "Curve Loop(1) = {{{}}};\nPlane Surface(1) = {{1}};\n",
-        all.join(", ")
-    ));
+    g.push_str(&format!("Curve Loop(1) = {{{}}};\n", all.join(", ")));
+    // circular holes: four arcs each, physical curve `hole_<k>`
+    let mut loops = vec!["1".to_string()];
+    let mut hole_physical = String::new();
+    for (k, (c, r)) in holes.iter().enumerate() {
+        let centre = point(&mut g, *c);
+        let q: Vec<usize> = (0..4)
+            .map(|j| {
+                let a = std::f64::consts::FRAC_PI_2 * j as f64;
+                point(&mut g, [c[0] + r * a.cos(), c[1] + r * a.sin()])
+            })
+            .collect();
+        let mut arcs = Vec::new();
+        for j in 0..4 {
+            lid += 1;
+            g.push_str(&format!(
+                "Circle({lid}) = {{{}, {centre}, {}}};\n",
+                q[j],
+                q[(j + 1) % 4]
+            ));
+            arcs.push(lid.to_string());
+        }
+        let loop_id = k + 2;
+        g.push_str(&format!(
+            "Curve Loop({loop_id}) = {{{}}};\n",
+            arcs.join(", ")
+        ));
+        loops.push(loop_id.to_string());
+        hole_physical.push_str(&format!(
+            "Physical Curve(\"hole_{k}\") = {{{}}};\n",
+            arcs.join(", ")
+        ));
+    }
+    g.push_str(&format!("Plane Surface(1) = {{{}}};\n", loops.join(", ")));
     // cracks
     let mut tip_ids = Vec::new();
     let mut crack_lines_all = Vec::new();
     let mut physical = String::from("Physical Surface(\"body\") = {1};\n");
+    physical.push_str(&hole_physical);
     let mut n_points_per_curve = 20usize;
     for (k, c) in cracks.iter().enumerate() {
         let n = c.points.len();
@@ -172,12 +204,13 @@ fn geo(outer: &[Point], cracks: &[Crack], s: &Sizes) -> String {
 /// Mesh `outer` + `cracks` with gmsh in a temporary folder and return (dir, msh path).
 fn mesh_with_gmsh(
     outer: &[Point],
+    holes: &[(Point, f64)],
     cracks: &[Crack],
     s: &Sizes,
 ) -> (tempfile::TempDir, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let geo_path = dir.path().join("mesh.geo");
-    std::fs::write(&geo_path, geo(outer, cracks, s)).unwrap();
+    std::fs::write(&geo_path, geo(outer, holes, cracks, s)).unwrap();
     let home = dir.path().join("gmsh_home");
     std::fs::create_dir(&home).unwrap();
     let msh = dir.path().join("mesh.msh");
@@ -221,12 +254,20 @@ fn polygon_area(p: &[Point]) -> f64 {
 }
 
 /// Read, split, check, and assert the issue's properties; returns the mesh.
-fn split_and_assert(outer: &[Point], cracks: Vec<Crack>, s: &Sizes) -> (Mesh, tempfile::TempDir) {
-    let (dir, msh) = mesh_with_gmsh(outer, &cracks, s);
+fn split_and_assert(
+    outer: &[Point],
+    holes: &[(Point, f64)],
+    cracks: Vec<Crack>,
+    s: &Sizes,
+) -> (Mesh, tempfile::TempDir) {
+    let (dir, msh) = mesh_with_gmsh(outer, holes, &cracks, s);
     let raw = read_msh(&msh).unwrap();
     let geometry = Geometry {
         outer: outer.to_vec(),
-        holes: vec![],
+        holes: holes
+            .iter()
+            .map(|&(center, radius)| Hole::Circle { center, radius })
+            .collect(),
         cracks,
     };
     let mesh = split_cracks(&raw, &geometry).unwrap();
@@ -306,7 +347,27 @@ fn split_and_assert(outer: &[Point], cracks: Vec<Crack>, s: &Sizes) -> (Mesh, te
             s.tip
         );
     }
-    assert!((stats.area_m2 - polygon_area(outer)).abs() < 1e-9 * polygon_area(outer));
+    // area: the polygon minus the holes, each hole being the polygon of its mesh edges
+    let holes_area: f64 = (0..holes.len())
+        .map(|k| {
+            let g = mesh.group(&format!("hole_{k}")).unwrap();
+            let a2: f64 = g
+                .edges
+                .iter()
+                .map(|e| {
+                    let (a, b) = (mesh.nodes[e[0] as usize], mesh.nodes[e[1] as usize]);
+                    a[0] * b[1] - a[1] * b[0]
+                })
+                .sum();
+            (a2 / 2.0).abs()
+        })
+        .sum();
+    let want = polygon_area(outer) - holes_area;
+    assert!(
+        (stats.area_m2 - want).abs() < 1e-9 * want,
+        "{} vs {want}",
+        stats.area_m2
+    );
     assert!(
         stats.min_angle_deg > 10.0,
         "min angle {}",
@@ -330,7 +391,7 @@ fn edge_crack_in_a_block_splits_at_the_mouth_and_not_at_the_tip() {
         CrackEnd::Mouth,
         CrackEnd::Tip,
     );
-    let (mesh, dir) = split_and_assert(&BLOCK, vec![c], &s);
+    let (mesh, dir) = split_and_assert(&BLOCK, &[], vec![c], &s);
     assert_eq!(mesh.tips.len(), 1);
     assert!(mesh.tips[0].grows);
     assert!(dist(mesh.tips[0].direction, [1.0, 0.0]) < 1e-12);
@@ -396,7 +457,7 @@ fn twenty_segment_kinked_crack_with_turns_up_to_160_degrees() {
     let outer = [[0.0, 0.0], [0.02, 0.0], [0.02, 0.01], [0.0, 0.01]];
     let mut pts = vec![[0.0, 0.005]];
     for d in dirs {
-        let (sn, cs) = (d as f64).to_radians().sin_cos();
+        let (sn, cs) = d.to_radians().sin_cos();
         let last = *pts.last().unwrap();
         pts.push([last[0] + 4e-4 * cs, last[1] + 4e-4 * sn]);
     }
@@ -405,8 +466,12 @@ fn twenty_segment_kinked_crack_with_turns_up_to_160_degrees() {
         crack: 1e-4,
         far: 2e-3,
     };
-    let (mesh, _dir) =
-        split_and_assert(&outer, vec![crack(pts, CrackEnd::Mouth, CrackEnd::Tip)], &s);
+    let (mesh, _dir) = split_and_assert(
+        &outer,
+        &[],
+        vec![crack(pts, CrackEnd::Mouth, CrackEnd::Tip)],
+        &s,
+    );
     // every segment got its pairs, in order along the crack
     for seg in 0..20 {
         assert!(mesh.pairs.iter().any(|p| p.segment == seg), "segment {seg}");
@@ -420,7 +485,7 @@ fn twenty_segment_kinked_crack_with_turns_up_to_160_degrees() {
 }
 
 #[test]
-fn interior_crack_with_two_tips_and_an_edge_crack() {
+fn interior_crack_with_two_tips_an_edge_crack_and_a_hole() {
     let outer = [[0.0, 0.0], [0.01, 0.0], [0.01, 0.01], [0.0, 0.01]];
     let interior = crack(
         vec![[0.003, 0.006], [0.005, 0.007], [0.007, 0.0065]],
@@ -437,7 +502,12 @@ fn interior_crack_with_two_tips_and_an_edge_crack() {
         crack: 2e-4,
         far: 1e-3,
     };
-    let (mesh, _dir) = split_and_assert(&outer, vec![interior, edge], &s);
+    let (mesh, _dir) = split_and_assert(
+        &outer,
+        &[([0.0025, 0.0025], 0.001)],
+        vec![interior, edge],
+        &s,
+    );
     assert_eq!(mesh.tips.len(), 3);
     let t0 = &mesh.tips[0];
     assert!(!t0.at_end && t0.grows && t0.crack == 0);
@@ -448,4 +518,17 @@ fn interior_crack_with_two_tips_and_an_edge_crack() {
     let n0 = mesh.pairs.iter().filter(|p| p.crack == 0).count();
     let n1 = mesh.pairs.iter().filter(|p| p.crack == 1).count();
     assert!(n0 >= 10 && n1 >= 5, "{n0} {n1}");
+    // the hole boundary: edges on the circle, oriented with the body on the left (clockwise
+    // around the hole)
+    let hole = mesh.group("hole_0").unwrap();
+    assert!(hole.edges.len() >= 4);
+    for e in &hole.edges {
+        let (a, b) = (mesh.nodes[e[0] as usize], mesh.nodes[e[1] as usize]);
+        assert!((dist(a, [0.0025, 0.0025]) - 0.001).abs() < 1e-12);
+        let (ra, rb) = (
+            [a[0] - 0.0025, a[1] - 0.0025],
+            [b[0] - 0.0025, b[1] - 0.0025],
+        );
+        assert!(ra[0] * rb[1] - ra[1] * rb[0] < 0.0);
+    }
 }

@@ -13,7 +13,9 @@
 //!    p0 -> p1 a free edge of one triangle on the plus side;
 //! 5. per crack, the minus and plus faces have the same number of edges;
 //! 6. the crack nodes left unsplit (`crack_side == 2`) are exactly the tips;
-//! 7. a copy coincides with its twin.
+//! 7. a copy coincides with its twin;
+//! 8. the triangle areas add up to the body's area (outer polygon minus holes; circles
+//!    within the chord deficit of the largest edge), so nothing overlaps or is left out.
 //!
 //! Failures are [`Error::MeshCheck`] naming the edge or triangle by its coordinates.
 
@@ -149,7 +151,12 @@ pub fn check(mesh: &Mesh, geometry: &Geometry, size_tip: Option<f64>) -> Result<
             "crack pair {p} refers to a node beyond the {n} nodes"
         )));
     }
-
+    if let Some(t) = mesh.tips.iter().find(|t| !in_range(t.node)) {
+        return Err(Error::MeshCheck(format!(
+            "the tip of crack {} refers to node {} beyond the {n} nodes",
+            t.crack, t.node
+        )));
+    }
     if mesh.triangles.is_empty() {
         return Err(Error::MeshCheck("the mesh has no triangles".into()));
     }
@@ -161,7 +168,7 @@ pub fn check(mesh: &Mesh, geometry: &Geometry, size_tip: Option<f64>) -> Result<
         let a2 = signed_area2(p[0], p[1], p[2]);
         let l = [dist(p[1], p[2]), dist(p[2], p[0]), dist(p[0], p[1])];
         let h = l[0].max(l[1]).max(l[2]);
-        if !(a2 > 1e-10 * h * h) {
+        if a2.is_nan() || a2 <= 1e-10 * h * h {
             let what = if a2 < 0.0 { "inverted" } else { "degenerate" };
             return Err(Error::MeshCheck(format!(
                 "triangle {k} is {what} (twice its signed area {a2:.3e} m^2, longest edge \
@@ -241,6 +248,39 @@ pub fn check(mesh: &Mesh, geometry: &Geometry, size_tip: Option<f64>) -> Result<
             )));
         }
         i = j;
+    }
+
+    // --- the triangles tile the body: area = outer - holes (circles are polygons in the
+    // mesh; a chord of length h cuts off about r^2 theta^3 / 12, theta = h / r, i.e. a
+    // relative deficit of theta^2 / 6 of the circle's area)
+    let poly_area = |p: &[Point]| {
+        (0..p.len())
+            .map(|i| {
+                let (a, b) = (p[i], p[(i + 1) % p.len()]);
+                a[0] * b[1] - a[1] * b[0]
+            })
+            .sum::<f64>()
+            .abs()
+            / 2.0
+    };
+    let mut expected = poly_area(&geometry.outer);
+    let mut slack = 1e-9 * expected;
+    for h in &geometry.holes {
+        match h {
+            Hole::Circle { radius, .. } => {
+                let full = std::f64::consts::PI * radius * radius;
+                expected -= full;
+                slack += full * (max_edge / radius).powi(2).min(6.0) / 6.0 * 1.05;
+            }
+            Hole::Polygon { points } => expected -= poly_area(points),
+        }
+    }
+    let area = 0.5 * area2;
+    if (area - expected).abs() > slack {
+        return Err(Error::MeshCheck(format!(
+            "the triangles cover {area:.9e} m^2 but the body (outer polygon minus holes) has \
+             {expected:.9e} m^2: triangles overlap or part of the body is not meshed"
+        )));
     }
 
     // --- pairs
@@ -387,7 +427,7 @@ pub fn check(mesh: &Mesh, geometry: &Geometry, size_tip: Option<f64>) -> Result<
         n_tips: mesh.tips.len(),
         tips,
         min_angle_deg: min_angle,
-        area_m2: 0.5 * area2,
+        area_m2: area,
         max_edge_m: max_edge,
         min_edge_m: min_edge,
     })

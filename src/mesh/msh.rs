@@ -354,8 +354,10 @@ pub fn parse_msh(text: &str, path: &Path) -> Result<RawMesh> {
                 if n >= u32::MAX as usize {
                     return Err(cur.err(format!("{n} nodes is more than tearpath can index")));
                 }
-                mesh.nodes.reserve(n);
-                mesh.gmsh_ids.reserve(n);
+                // a node line takes at least 8 bytes: never trust the count for memory
+                let cap = n.min(text.len() / 8);
+                mesh.nodes.reserve(cap);
+                mesh.gmsh_ids.reserve(cap);
                 for k in 0..n {
                     let e = cur.expect(l, &format!("{n} node lines"))?;
                     if e.starts_with('$') {
@@ -726,6 +728,9 @@ $Elements\n7\n1 15 2 5 9 7\n2 1 2 3 4 1 7\n3 2 2 1 1 1 2 7\n4 2 2 1 1 2 3 7\n\
         let cut = SQUARE.find("$Elements").unwrap();
         let (_, msg) = err_of(&SQUARE[..cut]);
         assert!(msg.contains("no $Elements"), "{msg}");
+        // a huge count with no data is a count mismatch, not an allocation failure
+        let (_, msg) = err_of(&SQUARE.replace("$Nodes\n5\n", "$Nodes\n4000000000\n"));
+        assert!(msg.contains("found 5"), "{msg}");
         let (_, msg) = err_of("hello\n");
         assert!(msg.contains("$MeshFormat"), "{msg}");
         let twice = format!("{SQUARE}$Nodes\n0\n$EndNodes\n");

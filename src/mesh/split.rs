@@ -187,6 +187,7 @@ pub fn split_cracks(raw: &RawMesh, geometry: &Geometry) -> Result<Mesh> {
     let n0 = raw.nodes.len();
     let tris0 = &raw.triangles;
     let xy = &raw.nodes;
+    validate_raw(raw, geometry)?;
     let fans = Fans::new(n0, tris0);
 
     // --- crack edges, oriented along their polylines
@@ -303,19 +304,19 @@ pub fn split_cracks(raw: &RawMesh, geometry: &Geometry) -> Result<Mesh> {
             i = j;
         }
         // sectors and their sides
-        let mut sector_of = vec![usize::MAX; fan.len()];
         let mut roots: Vec<usize> = Vec::new();
-        for k in 0..fan.len() {
-            let r = root(&mut parent, k);
-            let s = match roots.iter().position(|&x| x == r) {
-                Some(s) => s,
-                None => {
-                    roots.push(r);
-                    roots.len() - 1
+        let sector_of: Vec<usize> = (0..fan.len())
+            .map(|k| {
+                let r = root(&mut parent, k);
+                match roots.iter().position(|&x| x == r) {
+                    Some(s) => s,
+                    None => {
+                        roots.push(r);
+                        roots.len() - 1
+                    }
                 }
-            };
-            sector_of[k] = s;
-        }
+            })
+            .collect();
         let k_sec = roots.len();
         n_sectors[v as usize] = k_sec;
         if k_sec == 1 {
@@ -581,8 +582,48 @@ pub fn split_cracks(raw: &RawMesh, geometry: &Geometry) -> Result<Mesh> {
         crack_side,
     };
     let order = rcm_order(mesh.nodes.len(), &mesh.triangles, &mesh.pairs);
-    renumber(&mut mesh, &order);
+    renumber(&mut mesh, &order)?;
     Ok(mesh)
+}
+
+/// Reject a `RawMesh` or `Geometry` built in code with out-of-range indices, repeated
+/// triangle nodes or short polylines (the reader never produces them).
+fn validate_raw(raw: &RawMesh, geometry: &Geometry) -> Result<()> {
+    let n = raw.nodes.len() as u64;
+    let bad = |v: NodeId| v as u64 >= n;
+    if raw.nodes.len() >= u32::MAX as usize / 2 {
+        return Err(Error::MeshCheck(format!(
+            "{} nodes is too many",
+            raw.nodes.len()
+        )));
+    }
+    for (k, t) in raw.triangles.iter().enumerate() {
+        if t.iter().any(|&v| bad(v)) || t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+            return Err(Error::MeshCheck(format!(
+                "triangle {k} has nodes {t:?}: out of range (of {n}) or repeated"
+            )));
+        }
+    }
+    for (e, tag) in &raw.lines {
+        if e.iter().any(|&v| bad(v)) || e[0] == e[1] {
+            return Err(Error::MeshCheck(format!(
+                "line {e:?} (physical tag {tag}) has nodes out of range (of {n}) or repeated"
+            )));
+        }
+    }
+    if let Some((v, tag)) = raw.points.iter().find(|(v, _)| bad(*v)) {
+        return Err(Error::MeshCheck(format!(
+            "point element {v} (physical tag {tag}) is out of range (of {n})"
+        )));
+    }
+    for (i, c) in geometry.cracks.iter().enumerate() {
+        if c.points.len() < 2 || c.length() <= 0.0 {
+            return Err(Error::MeshCheck(format!(
+                "crack {i} needs at least two distinct points"
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Reverse Cuthill-McKee order of the node graph (triangle edges plus the four nodes of
@@ -610,6 +651,8 @@ pub fn rcm_order(n_nodes: usize, triangles: &[[NodeId; 3]], pairs: &[CrackPair])
         link(m0, p1);
         link(m1, p0);
     }
+    // ids beyond n_nodes are ignored rather than trusted
+    links.retain(|&(a, b)| (a as usize) < n_nodes && (b as usize) < n_nodes);
     links.sort_unstable();
     links.dedup();
     let mut start = vec![0usize; n_nodes + 1];
@@ -705,9 +748,36 @@ pub fn rcm_order(n_nodes: usize, triangles: &[[NodeId; 3]], pairs: &[CrackPair])
 }
 
 /// Apply a node permutation (`new_of_old[old] = new`) to every array of the mesh, then sort
-/// the triangles by their smallest node (ties by the other two).
-pub fn renumber(mesh: &mut Mesh, new_of_old: &[NodeId]) {
+/// the triangles by their smallest node (ties by the other two). `new_of_old` must be a
+/// permutation of 0..n and every node id of the mesh below n (an error otherwise, the mesh
+/// left unchanged).
+pub fn renumber(mesh: &mut Mesh, new_of_old: &[NodeId]) -> Result<()> {
     let n = mesh.nodes.len();
+    let mut seen = vec![false; n];
+    let perm_ok = new_of_old.len() == n
+        && new_of_old
+            .iter()
+            .all(|&v| (v as usize) < n && !std::mem::replace(&mut seen[v as usize], true));
+    let ids_ok = mesh.twin.len() == n
+        && mesh.crack_side.len() == n
+        && mesh
+            .triangles
+            .iter()
+            .flatten()
+            .chain(mesh.pairs.iter().flat_map(|p| p.nodes.iter()))
+            .chain(
+                mesh.groups
+                    .iter()
+                    .flat_map(|g| g.nodes.iter().chain(g.edges.iter().flatten())),
+            )
+            .chain(mesh.tips.iter().map(|t| &t.node))
+            .chain(mesh.twin.iter())
+            .all(|&v| (v as usize) < n);
+    if !(perm_ok && ids_ok) {
+        return Err(Error::MeshCheck(format!(
+            "renumbering: expected a permutation of the {n} nodes and node ids below {n}"
+        )));
+    }
     let map = |v: NodeId| new_of_old[v as usize];
     let mut nodes = vec![[0.0; 2]; n];
     let mut twin = vec![0 as NodeId; n];
@@ -744,6 +814,7 @@ pub fn renumber(mesh: &mut Mesh, new_of_old: &[NodeId]) {
     for t in mesh.tips.iter_mut() {
         t.node = map(t.node);
     }
+    Ok(())
 }
 
 /// Bandwidth of the triangle connectivity: max |i - j| over the edges (for tests and stats).
@@ -1207,10 +1278,61 @@ mod tests {
         }
         let e = check(&m, &b.geometry, None).unwrap_err().to_string();
         assert!(e.contains("wrong side"), "{e}");
+        // a hole the mesh does not have: the area does not add up
+        let mut g = b.geometry.clone();
+        g.holes.push(crate::case::Hole::Polygon {
+            points: vec![[-0.5, 2.0], [0.5, 2.0], [0.0, 2.5]],
+        });
+        let e = check(&good, &g, None).unwrap_err().to_string();
+        assert!(e.contains("not meshed"), "{e}");
         // a node index out of range is an error, not a panic
         let mut m = good;
         m.pairs[0].nodes[0] = 1_000_000;
         assert!(check(&m, &b.geometry, None).is_err());
+    }
+
+    #[test]
+    fn corrupted_meshes_give_errors_not_panics() {
+        // deterministic LCG: rewire random triangle corners and lines, then split and check
+        let b = polar(&[(through_centre(18, 16, 3, 2), CrackEnd::Tip, CrackEnd::Tip)]);
+        let mut seed = 12345u64;
+        let mut next = |m: usize| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 33) as usize) % m
+        };
+        let n = b.raw.nodes.len() as NodeId;
+        let (mut ok, mut err) = (0, 0);
+        for _ in 0..300 {
+            let mut raw = b.raw.clone();
+            for _ in 0..1 + next(3) {
+                match next(4) {
+                    0 => {
+                        let t = next(raw.triangles.len());
+                        raw.triangles[t][next(3)] = next(n as usize + 2) as NodeId;
+                    }
+                    1 => {
+                        let t = next(raw.triangles.len());
+                        raw.triangles.remove(t);
+                    }
+                    2 => {
+                        let l = next(raw.lines.len());
+                        raw.lines[l].0[next(2)] = next(n as usize) as NodeId;
+                    }
+                    _ => {
+                        let p = next(raw.points.len());
+                        raw.points[p].0 = next(n as usize) as NodeId;
+                    }
+                }
+            }
+            match split_cracks(&raw, &b.geometry).and_then(|m| check(&m, &b.geometry, None)) {
+                Ok(_) => ok += 1,
+                Err(Error::MeshCheck(_)) => err += 1,
+                Err(e) => panic!("unexpected error kind: {e}"),
+            }
+        }
+        assert!(err > 200, "{ok} passed, {err} rejected");
     }
 
     #[test]
@@ -1250,7 +1372,8 @@ mod tests {
         let mut sorted = order.clone();
         sorted.sort_unstable();
         assert_eq!(sorted, (0..(n * n) as NodeId).collect::<Vec<_>>());
-        renumber(&mut mesh, &order);
+        renumber(&mut mesh, &order).unwrap();
+        assert!(renumber(&mut mesh.clone(), &order[1..]).is_err());
         let after = bandwidth(&mesh.triangles);
         // a grid of width n has an RCM bandwidth about n + 1; scrambled it is ~n^2
         assert!(after <= 2 * n as u32, "bandwidth {before} -> {after}");
