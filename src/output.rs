@@ -338,7 +338,7 @@ impl Vtu {
                     "VTU points: a coordinate is not finite".into(),
                 ));
             }
-            let _ = writeln!(s, "{} {} 0", p[0], p[1]);
+            let _ = writeln!(s, "{:e} {:e} 0", p[0], p[1]);
         }
         s.push_str("        </DataArray>\n      </Points>\n      <Cells>\n");
         s.push_str("        <DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
@@ -378,6 +378,16 @@ fn int_array(name: &str, values: Vec<f64>) -> DataArray {
     }
 }
 
+/// An f64 printed in scientific notation (shortest round-trip digits): `1.5e-7`, never a
+/// 300-digit decimal.
+struct Sci(f64);
+
+impl std::fmt::Display for Sci {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:e}", self.0)
+    }
+}
+
 fn push_list<T: std::fmt::Display>(s: &mut String, items: impl Iterator<Item = T>) {
     for (k, v) in items.enumerate() {
         let sep = if k % 16 == 15 { '\n' } else { ' ' };
@@ -408,7 +418,7 @@ fn write_data(s: &mut String, tag: &str, arrays: &[DataArray]) -> Result<()> {
         if a.integer {
             push_list(s, a.values.iter().map(|&v| v as i64));
         } else {
-            push_list(s, a.values.iter());
+            push_list(s, a.values.iter().map(|v| Sci(*v)));
         }
         s.push_str("        </DataArray>\n");
     }
@@ -469,7 +479,7 @@ mod tests {
     fn mesh_vtu_counts_and_offsets_are_consistent() {
         let mesh = little_mesh();
         let mut v = Vtu::from_mesh(&mesh);
-        v.add_point_vector("u", &[[0.0, 0.0]; 6]).unwrap();
+        v.add_point_vector("u", &[[1e-300, 0.0]; 6]).unwrap();
         v.add_triangle_scalar("sed", &[1.0, 2.0]).unwrap();
         v.add_pair_scalar("damage", &[0.5]).unwrap();
         assert!(v.add_triangle_scalar("bad", &[1.0]).is_err());
@@ -486,6 +496,8 @@ mod tests {
         assert_eq!(array(&xml, "damage"), vec![0.0, 0.0, 0.5, 0.0, 0.0]);
         assert_eq!(array(&xml, "sed"), vec![1.0, 2.0, 0.0, 0.0, 0.0]);
         assert_eq!(array(&xml, "u").len(), 18);
+        assert_eq!(array(&xml, "u")[0], 1e-300);
+        assert!(xml.len() < 4000, "tiny values are written compactly");
         assert_eq!(
             array(&xml, "crack_side"),
             vec![-1.0, -1.0, 1.0, 1.0, 0.0, 0.0]

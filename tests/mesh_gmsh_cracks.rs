@@ -450,7 +450,7 @@ fn edge_crack_in_a_block_splits_at_the_mouth_and_not_at_the_tip() {
 #[test]
 fn twenty_segment_kinked_crack_with_turns_up_to_160_degrees() {
     // Segment directions [deg]; turns between them reach 160 (80 -> -80) several times.
-    let dirs = [
+    let dirs: [f64; 20] = [
         0.0, 80.0, -80.0, 80.0, -80.0, 30.0, -30.0, 30.0, -30.0, 0.0, 70.0, -70.0, 50.0, -50.0,
         20.0, -20.0, 80.0, -80.0, 10.0, 0.0,
     ];

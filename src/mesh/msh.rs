@@ -605,7 +605,7 @@ pub fn msh_text(mesh: &Mesh) -> String {
     s.push_str("$EndPhysicalNames\n$Nodes\n");
     let _ = writeln!(s, "{}", mesh.nodes.len());
     for (i, p) in mesh.nodes.iter().enumerate() {
-        let _ = writeln!(s, "{} {} {} 0", i + 1, p[0], p[1]);
+        let _ = writeln!(s, "{} {:e} {:e} 0", i + 1, p[0], p[1]);
     }
     s.push_str("$EndNodes\n$Elements\n");
     let _ = writeln!(s, "{}", points.len() + lines.len() + mesh.triangles.len());
