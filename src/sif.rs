@@ -67,7 +67,25 @@
 //! domain adds boundary terms this form leaves out). Crack faces that are not on the
 //! straight line behind the tip (a kinked path inside the domain) are accepted; their
 //! largest angle off that line is reported in [`Sif::face_deviation_deg`], and the K's
-//! then carry an error of that order.
+//! then carry an error of that order. Cohesive crack pairs ([`crate::mesh::CrackPair`] with
+//! `cohesive`) inside the domain carry tractions the integral leaves out; their number is
+//! reported in [`Sif::cohesive_pairs_in_domain`] (0 for a free notch, the case of the
+//! handbook tests).
+//!
+//! # Displacement correlation (cross-check)
+//! [`displacement_correlation`] reads the jump of the crack faces behind the tip,
+//! [[u]] = u(theta = +pi) - u(theta = -pi) in the local frame, at the face node pairs within
+//! a radius, and matches it to the Williams field (Chan, Tuba and Wilson 1970):
+//!
+//! ```text
+//!   [[u_2]] = (kappa + 1) / mu sqrt(r / 2 pi) K_I,   [[u_1]] = (kappa + 1) / mu sqrt(r / 2 pi) K_II
+//!   K(r) = mu / (kappa + 1) sqrt(2 pi / r) [[u]],   K = K(0) of the least-squares line
+//!   K(r) = K(0) + b r through the pairs at r_in <= r <= r_out
+//! ```
+//!
+//! The line takes out the higher-order terms (O(r) in K(r)); the window keeps out the first
+//! elements at the tip, where linear triangles are poor. Cheap and less accurate than the
+//! integral: a check, not the method.
 
 use std::collections::HashMap;
 
@@ -122,6 +140,8 @@ pub struct Sif {
     /// Largest angle \[deg\] between a crack-face edge with q > 0 and the straight line
     /// behind the tip (0 for a straight crack).
     pub face_deviation_deg: f64,
+    /// Cohesive crack pairs with q > 0 at a node (their tractions are not in the integral).
+    pub cohesive_pairs_in_domain: usize,
 }
 
 impl Sif {
@@ -256,11 +276,9 @@ pub fn interaction_integral(
     )
 }
 
-/// K_I, K_II and J at the tip at `position` \[m\] with crack direction `direction` (any
-/// length, pointing out of the crack) from the displacement `u` (flat
-/// `[u_x0, u_y0, u_x1, ...]` \[m\]) of a small-strain plane-strain solution with Lame
-/// `lambda`, `mu` \[Pa\], by the domain interaction integral over `domain` (module doc).
-pub fn interaction_integral_at(
+/// Check the inputs shared by [`interaction_integral_at`] and [`displacement_correlation`]
+/// and return the local basis `[e1, e2]`: e1 along `direction`, e2 = e1 rotated +90 deg.
+fn check_inputs(
     mesh: &Mesh,
     u: &[f64],
     lambda: f64,
@@ -268,7 +286,7 @@ pub fn interaction_integral_at(
     position: [f64; 2],
     direction: [f64; 2],
     domain: Domain,
-) -> Result<Sif> {
+) -> Result<[[f64; 2]; 2]> {
     let at = || format!("tip at ({:e}, {:e}) m", position[0], position[1]);
     let n = mesh.n_nodes();
     if u.len() != 2 * n {
@@ -303,9 +321,26 @@ pub fn interaction_integral_at(
             direction[1]
         )));
     }
-    // Rows of R: the local basis e1 (crack direction), e2 (e1 rotated +90 deg).
     let e1 = [direction[0] / len, direction[1] / len];
-    let e2 = [-e1[1], e1[0]];
+    Ok([e1, [-e1[1], e1[0]]])
+}
+
+/// K_I, K_II and J at the tip at `position` \[m\] with crack direction `direction` (any
+/// length, pointing out of the crack) from the displacement `u` (flat
+/// `[u_x0, u_y0, u_x1, ...]` \[m\]) of a small-strain plane-strain solution with Lame
+/// `lambda`, `mu` \[Pa\], by the domain interaction integral over `domain` (module doc).
+pub fn interaction_integral_at(
+    mesh: &Mesh,
+    u: &[f64],
+    lambda: f64,
+    mu: f64,
+    position: [f64; 2],
+    direction: [f64; 2],
+    domain: Domain,
+) -> Result<Sif> {
+    let at = || format!("tip at ({:e}, {:e}) m", position[0], position[1]);
+    let [e1, e2] = check_inputs(mesh, u, lambda, mu, position, direction, domain)?;
+    let Domain { r_in, r_out } = domain;
     let to_local = |p: [f64; 2]| {
         let d = [p[0] - position[0], p[1] - position[1]];
         [e1[0] * d[0] + e1[1] * d[1], e2[0] * d[0] + e2[1] * d[1]]
@@ -472,6 +507,11 @@ pub fn interaction_integral_at(
             at()
         )));
     }
+    let cohesive_pairs_in_domain = mesh
+        .pairs
+        .iter()
+        .filter(|p| p.cohesive && p.nodes.iter().any(|&v| q[v as usize] > 0.0))
+        .count();
     let nu = lambda / (2.0 * (lambda + mu));
     let young = mu * (3.0 * lambda + 2.0 * mu) / (lambda + mu);
     let e_prime = young / (1.0 - nu * nu);
@@ -489,7 +529,94 @@ pub fn interaction_integral_at(
         r_out,
         elements,
         face_deviation_deg: face_deviation,
+        cohesive_pairs_in_domain,
     })
+}
+
+/// K_I, K_II \[Pa sqrt(m)\] by displacement correlation (module doc) from the face node
+/// pairs at distances `window.r_in..=window.r_out` \[m\] behind the tip at `position` with
+/// crack direction `direction`; `u` flat \[m\], Lame `lambda`, `mu` \[Pa\]. Uses the pairs
+/// of `mesh.pairs` whose nodes lie within 1 deg of the straight line behind the tip; needs
+/// at least two. Keep r_in several tip elements away: with linear triangles K(r) is low by
+/// several percent over the first elements (measured on the exact Williams field: -1.5% at
+/// 5 elements, -0.3% at 40), and that zone would tilt the line.
+pub fn displacement_correlation(
+    mesh: &Mesh,
+    u: &[f64],
+    lambda: f64,
+    mu: f64,
+    position: [f64; 2],
+    direction: [f64; 2],
+    window: Domain,
+) -> Result<[f64; 2]> {
+    let at = || format!("tip at ({:e}, {:e}) m", position[0], position[1]);
+    let [e1, e2] = check_inputs(mesh, u, lambda, mu, position, direction, window)?;
+    let Domain {
+        r_in,
+        r_out: radius,
+    } = window;
+    let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
+    let nu = lambda / (2.0 * (lambda + mu));
+    let kappa = 3.0 - 4.0 * nu;
+    // (r, K_I(r), K_II(r)) per face node pair, each pair once.
+    let mut samples: Vec<(f64, f64, f64)> = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    for pair in &mesh.pairs {
+        let [m0, m1, p0, p1] = pair.nodes;
+        // n = t rotated +90 deg points from the minus face to the plus face.
+        let (xa, xb) = (mesh.nodes[m0 as usize], mesh.nodes[m1 as usize]);
+        let t = [xb[0] - xa[0], xb[1] - xa[1]];
+        let plus_is_upper = dot([-t[1], t[0]], e2) > 0.0;
+        for (m, p) in [(m0, p0), (m1, p1)] {
+            if m == p || !seen.insert((m, p)) {
+                continue;
+            }
+            let x = mesh.nodes[m as usize];
+            let d = [x[0] - position[0], x[1] - position[1]];
+            let (x1, x2) = (dot(d, e1), dot(d, e2));
+            let r = x1.hypot(x2);
+            if r < r_in
+                || r == 0.0
+                || r > radius
+                || x1 >= 0.0
+                || x2.abs() > r * 1f64.to_radians().sin()
+            {
+                continue;
+            }
+            let sign = if plus_is_upper { 1.0 } else { -1.0 };
+            let jump = [
+                sign * (u[2 * p as usize] - u[2 * m as usize]),
+                sign * (u[2 * p as usize + 1] - u[2 * m as usize + 1]),
+            ];
+            let c = mu / (kappa + 1.0) * (2.0 * std::f64::consts::PI / r).sqrt();
+            samples.push((r, c * dot(jump, e2), c * dot(jump, e1)));
+        }
+    }
+    if samples.len() < 2 {
+        return Err(Error::Sif(format!(
+            "{}: {} crack-face node pair(s) from {r_in:e} to {radius:e} m behind the tip, \
+             expected at least 2 for displacement correlation",
+            at(),
+            samples.len()
+        )));
+    }
+    // Least-squares line K(r) = K0 + b r, per mode.
+    let m = samples.len() as f64;
+    let (sr, srr) = samples
+        .iter()
+        .fold((0.0, 0.0), |(a, b), s| (a + s.0, b + s.0 * s.0));
+    let det = m * srr - sr * sr;
+    let fit = |k: &dyn Fn(&(f64, f64, f64)) -> f64| {
+        let (sk, srk) = samples
+            .iter()
+            .fold((0.0, 0.0), |(a, b), s| (a + k(s), b + s.0 * k(s)));
+        if det.abs() > 1e-12 * srr * m {
+            (srr * sk - sr * srk) / det
+        } else {
+            sk / m
+        }
+    };
+    Ok([fit(&|s| s.1), fit(&|s| s.2)])
 }
 
 /// [`interaction_integral`] at every tip of the mesh, in `mesh.tips` order, each with the

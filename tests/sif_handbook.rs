@@ -42,7 +42,10 @@
 //! Tolerances (issue 5): K_I (and K_II) within 2% of the handbook; |K_II| < 1% of K_I for
 //! the symmetric edge crack; domain independence: the K's of the three domains
 //! r_out = 0.2 a, 0.4 a, 0.8 a (r_in = r_out / 2) within 1% of each other; J of the domain
-//! within 1% of (K_I^2 + K_II^2) / E'.
+//! within 1% of (K_I^2 + K_II^2) / E'. The displacement-correlation cross-check
+//! (`sif::displacement_correlation`, face pairs at 0.2-0.4 a, linear fit) within 6% of the
+//! handbook: measured -1.3% on the SENT, -3 to -5% on the inclined crack, whose faces have
+//! only about five node pairs in that window (h_crack = a / 20).
 
 #[path = "sif_support/mod.rs"]
 mod support;
@@ -50,13 +53,22 @@ mod support;
 use std::f64::consts::PI;
 
 use support::{lame, Sizes};
-use tearpath::sif::{interaction_integral, Sif};
+use tearpath::mesh::{Mesh, Tip};
+use tearpath::sif::{displacement_correlation, interaction_integral, Domain, Sif};
 
 /// Spread (max / min - 1) of a list of positive values.
 fn spread(v: &[f64]) -> f64 {
     let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     hi / lo - 1.0
+}
+
+/// Displacement correlation [K_I, K_II] from the face pairs at 0.2 a to 0.4 a.
+fn correlation(mesh: &Mesh, u: &[f64], tip: &Tip, a: f64) -> [f64; 2] {
+    let (lambda, mu) = lame();
+    let window = Domain::disk(0.4 * a);
+    displacement_correlation(mesh, u, lambda, mu, tip.position, tip.direction, window)
+        .expect("displacement correlation")
 }
 
 fn print_sif(label: &str, s: &Sif) {
@@ -116,8 +128,23 @@ fn edge_crack_in_a_strip_in_tension_matches_tada() {
             s.k1
         );
         assert!((s.j_from_k / s.j - 1.0).abs() < 0.01);
+        assert!(s.face_deviation_deg < 1e-6 && s.cohesive_pairs_in_domain == 0);
         k1s.push(s.k1);
     }
+    let tip = &mesh.tips[0];
+    let dc = correlation(mesh, &u, tip, a);
+    let dc_err = dc[0] / k_ref - 1.0;
+    println!(
+        "SENT: displacement correlation K_I {:.5e} ({:+.3} % off the handbook), K_II {:.3e}",
+        dc[0],
+        100.0 * dc_err,
+        dc[1]
+    );
+    assert!(
+        dc_err.abs() < 0.03,
+        "displacement correlation {:+.2} %",
+        100.0 * dc_err
+    );
     let d = spread(&k1s);
     println!("SENT: domain spread of K_I {:.3} %", 100.0 * d);
     assert!(
@@ -169,8 +196,23 @@ fn inclined_central_crack_matches_the_infinite_plate_at_both_tips() {
                         s.j, s.j_from_k
                     ));
                 }
+                assert!(s.face_deviation_deg < 1e-6 && s.cohesive_pairs_in_domain == 0);
                 k1s.push(s.k1);
                 k2s.push(s.k2);
+            }
+            let dc = correlation(mesh, &u, tip, a);
+            let (c1, c2) = (dc[0] / k1_ref - 1.0, dc[1] / k2_ref - 1.0);
+            println!(
+                "beta {beta} tip {t}: displacement correlation K_I {:+.3} %, K_II {:+.3} % off the handbook",
+                100.0 * c1,
+                100.0 * c2
+            );
+            if c1.abs() >= 0.06 || c2.abs() >= 0.06 {
+                failures.push(format!(
+                    "beta {beta} tip {t}: displacement correlation K_I {:+.2} %, K_II {:+.2} %",
+                    100.0 * c1,
+                    100.0 * c2
+                ));
             }
             let (d1, d2) = (spread(&k1s), spread(&k2s));
             println!(

@@ -23,7 +23,9 @@
 //! `criterion.rs`), and, on this K-dominant field, that the ring-sampled directions
 //! (sigma_norm only, SED only; rings 0.05, 0.075, 0.1 m, range +-100 deg so that the
 //! pure-mode-II angles are interior) are within 2 deg of `Sif::mts_angle_deg` /
-//! `Sif::min_sed_angle_deg` of the computed K's (issue 5 target).
+//! `Sif::min_sed_angle_deg` of the computed K's (issue 5 target). The displacement
+//! correlation cross-check (face pairs at 0.2-0.4 m, linear fit) within 1% of |K|
+//! (measured: at most 0.4%).
 
 #[path = "direction_support/mod.rs"]
 mod support;
@@ -31,7 +33,9 @@ mod support;
 use tearpath::case::{Criterion, OnCut, Propagation, Trigger};
 use tearpath::criterion::{choose_direction, mts_angle};
 use tearpath::fields::{linear_element_value, RecoveredField};
-use tearpath::sif::{interaction_integral, interaction_integral_at, Domain};
+use tearpath::sif::{
+    displacement_correlation, interaction_integral, interaction_integral_at, Domain,
+};
 use tearpath::statics::StaticProblem;
 
 const E: f64 = 14.2e9;
@@ -47,6 +51,7 @@ fn interaction_integral_recovers_the_prescribed_williams_k() {
     let mut worst_k: f64 = 0.0;
     let mut worst_j: f64 = 0.0;
     let mut worst_angle: f64 = 0.0;
+    let mut worst_dc: f64 = 0.0;
     for beta in [0.0f64, 30.0, 60.0, 90.0] {
         let (k1, k2) = (k * beta.to_radians().cos(), k * beta.to_radians().sin());
         let mut prob = StaticProblem::new(&mesh, lambda, mu, 1.0);
@@ -62,6 +67,24 @@ fn interaction_integral_recovers_the_prescribed_williams_k() {
             .collect();
         let field = RecoveredField::new(&mesh, &elem);
         let sif = interaction_integral(&mesh, &u, lambda, mu, &mesh.tips[0], 0.4).expect("K");
+        let dc = displacement_correlation(
+            &mesh,
+            &u,
+            lambda,
+            mu,
+            [0.0, 0.0],
+            [1.0, 0.0],
+            Domain::disk(0.4),
+        )
+        .expect("displacement correlation");
+        let dc_err = ((dc[0] - k1).abs()).max((dc[1] - k2).abs()) / k;
+        println!(
+            "beta {beta:4.1} deg: displacement correlation K_I {:.5e}, K_II {:.5e}: error {:.3} % of |K|",
+            dc[0],
+            dc[1],
+            100.0 * dc_err
+        );
+        worst_dc = worst_dc.max(dc_err);
         for (criterion, closed) in [
             (Criterion::SigmaNorm, sif.mts_angle_deg()),
             (Criterion::Sed, sif.min_sed_angle_deg()),
