@@ -6,7 +6,7 @@
 //! x1 runs along the crack direction at the tip (out of the crack, [`crate::mesh::Tip`]'s
 //! `direction`), x2 is x1 rotated +90 deg; polar (r, theta) about the tip with theta from
 //! x1, counter-clockwise positive, theta = +-pi on the two crack faces. K_I > 0 opens the
-//! crack; K_II > 0 slides the x2 > 0 face towards -x1 relative to the x2 < 0 face (the
+//! crack; K_II > 0 slides the x2 > 0 face towards +x1 relative to the x2 < 0 face (the
 //! Williams mode II field below), and positive K_II kinks the crack to negative angles, as
 //! in [`crate::criterion::mts_angle`] (pure mode II: -70.5 deg).
 //!
@@ -28,9 +28,9 @@
 //! textbook ones, e.g. mode I sigma_22 = K / sqrt(2 pi r) c (1 + s sin(3 theta / 2)) (unit test).
 //!
 //! # Interaction integral, domain form
-//! Yau, Wang and Corten (1980), domain form of Moës, Dolbow and Belytschko (1999, eq. 37 ff.;
-//! Shih and Asaro 1988), for a homogeneous body without body forces and with straight,
-//! traction-free crack faces inside the domain (a free notch):
+//! Yau, Wang and Corten (1980), in the domain form of Shih and Asaro (1988) as used by
+//! Moës, Dolbow and Belytschko (1999), for a homogeneous body without body forces and with
+//! straight, traction-free crack faces inside the domain (a free notch):
 //!
 //! ```text
 //!   I = int_A [ sigma_ij du^aux_i/dx1 + sigma^aux_ij du_i/dx1 - W^(1,2) delta_1j ] dq/dx_j dA
@@ -74,11 +74,13 @@
 //!
 //! # Displacement correlation (cross-check)
 //! [`displacement_correlation`] reads the jump of the crack faces behind the tip,
-//! [[u]] = u(theta = +pi) - u(theta = -pi) in the local frame, at the face node pairs within
-//! a radius, and matches it to the Williams field (Chan, Tuba and Wilson 1970):
+//! \[\[u\]\] = u(theta = +pi) - u(theta = -pi) in the local frame, at the face node pairs
+//! in a window r_in..r_out behind the tip, and matches it to the Williams field (Chan, Tuba
+//! and Wilson 1970):
 //!
 //! ```text
-//!   [[u_2]] = (kappa + 1) / mu sqrt(r / 2 pi) K_I,   [[u_1]] = (kappa + 1) / mu sqrt(r / 2 pi) K_II
+//!   [[u_2]] = (kappa + 1) / mu sqrt(r / 2 pi) K_I
+//!   [[u_1]] = (kappa + 1) / mu sqrt(r / 2 pi) K_II
 //!   K(r) = mu / (kappa + 1) sqrt(2 pi / r) [[u]],   K = K(0) of the least-squares line
 //!   K(r) = K(0) + b r through the pairs at r_in <= r <= r_out
 //! ```

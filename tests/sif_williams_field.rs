@@ -149,8 +149,27 @@ fn interaction_integral_recovers_the_prescribed_williams_k() {
         "ring direction off by {worst_angle:.2} deg"
     );
 
-    // A domain that does not fit in the mesh (the disk has r = 1) is refused.
+    // A crack direction 5 deg off the faces (as after a kink inside the domain) is
+    // reported as a face deviation of 5 deg.
     let u = vec![0.0; 2 * mesh.n_nodes()];
+    let (s5, c5) = 5f64.to_radians().sin_cos();
+    let kinked = interaction_integral_at(
+        &mesh,
+        &u,
+        lambda,
+        mu,
+        [0.0, 0.0],
+        [c5, s5],
+        Domain::disk(0.4),
+    )
+    .expect("integral with a tilted frame");
+    assert!(
+        (kinked.face_deviation_deg - 5.0).abs() < 1e-9,
+        "{}",
+        kinked.face_deviation_deg
+    );
+
+    // A domain that does not fit in the mesh (the disk has r = 1) is refused.
     let err = interaction_integral_at(
         &mesh,
         &u,
