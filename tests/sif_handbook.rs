@@ -54,7 +54,7 @@ use std::f64::consts::PI;
 
 use support::{lame, Sizes};
 use tearpath::mesh::{Mesh, Tip};
-use tearpath::sif::{displacement_correlation, interaction_integral, Domain, Sif};
+use tearpath::sif::{displacement_correlation, interaction_integral, tip_sifs, Domain, Sif};
 
 /// Spread (max / min - 1) of a list of positive values.
 fn spread(v: &[f64]) -> f64 {
@@ -171,6 +171,7 @@ fn inclined_central_crack_matches_the_infinite_plate_at_both_tips() {
         let k0 = sigma * (PI * a).sqrt();
         let (k1_ref, k2_ref) = (k0 * cb * cb, k0 * sb * cb);
         assert_eq!(mesh.tips.len(), 2);
+        let all = tip_sifs(mesh, &u, lambda, mu, 0.4 * a).expect("K at every tip");
         for (t, tip) in mesh.tips.iter().enumerate() {
             let (mut k1s, mut k2s) = (Vec::new(), Vec::new());
             for radius in [0.2 * a, 0.4 * a, 0.8 * a] {
@@ -197,6 +198,9 @@ fn inclined_central_crack_matches_the_infinite_plate_at_both_tips() {
                     ));
                 }
                 assert!(s.face_deviation_deg < 1e-6 && s.cohesive_pairs_in_domain == 0);
+                if radius == 0.4 * a {
+                    assert_eq!(s, all[t], "tip_sifs gives the per-tip result");
+                }
                 k1s.push(s.k1);
                 k2s.push(s.k2);
             }
