@@ -126,7 +126,7 @@ fn mesh_from_msh(path: &std::path::Path) -> Result<Mesh> {
         crack_side: vec![0; n],
     };
     let order = crate::mesh::split::rcm_order(n, &mesh.triangles, &mesh.pairs);
-    crate::mesh::split::renumber(&mut mesh, &order);
+    crate::mesh::split::renumber(&mut mesh, &order)?;
     Ok(mesh)
 }
 
