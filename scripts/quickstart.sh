@@ -3,7 +3,7 @@
 # (the propagation loop) on the default case. Usage: scripts/quickstart.sh [CASE.json] [OUT]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-case_file=${1:-cases/beam_mixed_mode/case.json}
+case_file=${1:-cases/gelatin_tension/case.json}
 out=${2:-out/$(basename "$(dirname "$case_file")")}
 if ! command -v gmsh >/dev/null 2>&1; then
   echo "gmsh not found: installing Debian's gmsh (apt-get)" >&2
