@@ -125,7 +125,18 @@ fn remesh_after_one_increment_maps_linear_jump_and_energy() {
     let ua = solve(&a);
     let top = a.group("top").expect("top").nodes[0] as usize;
     let bottom = a.group("bottom").expect("bottom").nodes[0] as usize;
-    let u_top = 0.005 * tearpath::case::ramp_displacement(t, 0.05);
+    let u_top = case
+        .loads
+        .iter()
+        .find_map(|l| match l {
+            tearpath::case::Load::Displacement {
+                velocity,
+                ramp_time,
+                ..
+            } => Some(velocity * tearpath::case::ramp_displacement(t, *ramp_time)),
+            _ => None,
+        })
+        .expect("the gelatin case pulls its top");
     assert!(
         (ua[2 * top + 1] - u_top).abs() < 1e-15
             && ua[2 * bottom] == 0.0
