@@ -440,27 +440,24 @@ impl Run<'_> {
             triggered.clear();
             for (j, &tip) in growing.iter().enumerate() {
                 let t = &mesh.tips[tip];
+                let stress = |patch: &mut TipPatch| {
+                    patch.update(|e| {
+                        let st = s.element_stress(e);
+                        [st[0], st[1], st[2], s.element_sed(e)]
+                    });
+                    criterion::trigger_value(&*patch, t.position, t.direction, &trigger_rings)
+                };
                 let (value, limit) = match trigger {
-                    Trigger::Stress(limit) => {
-                        let patch = &mut patches[j];
-                        patch.update(|e| {
-                            let st = s.element_stress(e);
-                            [st[0], st[1], st[2], s.element_sed(e)]
-                        });
-                        (criterion::trigger_value(&*patch, t.position, t.direction, &trigger_rings), limit)
-                    }
+                    Trigger::Stress(limit) => (stress(&mut patches[j]), limit),
                     Trigger::Damage(limit) => {
-                        let d = tip_pairs[j]
-                            .and_then(|p| s.cohesive_probe(p))
-                            .map(|c| c.damage[0].max(c.damage[1]))
-                            .unwrap_or(0.0);
-                        // A free notch tip has no cohesive element: fall back on the stress.
-                        (d, limit)
+                        match tip_pairs[j].and_then(|p| s.cohesive_probe(p)) {
+                            Some(c) => (c.damage[0].max(c.damage[1]), limit),
+                            // A tip without a cohesive element (the initial notch) has no damage
+                            // to read: it triggers on the stress at the cohesive strength.
+                            None => (stress(&mut patches[j]), case.cohesive.strength),
+                        }
                     }
                 };
-                if std::env::var_os("TEARPATH_DEBUG").is_some() && s.steps() % 5000 == 0 {
-                    eprintln!("debug: t = {:.4e} s, tip {tip}: trigger value {value:.4e} (limit {limit:.4e})", s.time());
-                }
                 if value >= limit {
                     triggered.push((tip, value));
                 }

@@ -133,6 +133,34 @@ fn centred_crack_under_symmetric_tension_grows_straight() {
 }
 
 #[test]
+fn damage_trigger_starts_from_the_notch_and_grows_across() {
+    // The notch tip has no cohesive element: it triggers on the stress at the strength;
+    // later tips trigger when their cohesive element is half damaged.
+    let case = load(&block_case(
+        0.005,
+        r#", "trigger": {"type": "damage", "threshold": 0.5}, "on_cut": "stop""#,
+        0.7,
+    ));
+    let out = tempfile::tempdir().unwrap();
+    let s = run(&case, &out.path().join("run"), &RunOptions::default()).expect("the run finishes");
+    assert!(s.reason.contains("cut"), "{}", s.reason);
+    let path = read_json(&out.path().join("run").join("path.json"));
+    let incs = path["increments"].as_array().unwrap();
+    let first = incs[0]["trigger_value"].as_f64().unwrap();
+    assert!(
+        first >= case.cohesive.strength,
+        "first increment on the stress: {first}"
+    );
+    for r in &incs[1..] {
+        let d = r["trigger_value"].as_f64().unwrap();
+        assert!(
+            (0.5..=1.0).contains(&d),
+            "later increments on the tip damage: {d}"
+        );
+    }
+}
+
+#[test]
 fn unstable_time_step_stops_with_the_stability_error_and_keeps_output() {
     let case = load(&block_case(0.005, "", 3.0));
     let out = tempfile::tempdir().unwrap();
