@@ -176,6 +176,26 @@ pub fn locate_on_hole(h: &Hole, p: Point) -> (HoleSpot, f64) {
 }
 
 /// Where a crack mouth lies.
+/// The point \[m\] of a boundary spot found by [`locate_mouth`].
+pub fn spot_point(outer: &[Point], holes: &[Hole], spot: MouthSpot) -> Point {
+    let on = |poly: &[Point], edge: usize, t: f64| {
+        let (a, b) = (poly[edge], poly[(edge + 1) % poly.len()]);
+        [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+    };
+    match spot {
+        MouthSpot::Outer { edge, t } => on(outer, edge, t),
+        MouthSpot::Hole { hole, spot } => match (&holes[hole], spot) {
+            (Hole::Polygon { points }, HoleSpot::Edge { edge, t }) => on(points, edge, t),
+            (Hole::Circle { center, radius }, HoleSpot::Angle(a)) => {
+                [center[0] + radius * a.cos(), center[1] + radius * a.sin()]
+            }
+            // locate_on_hole never pairs a circle with an edge or a polygon with an angle
+            (Hole::Circle { center, radius }, _) => [center[0] + radius, center[1]],
+            (Hole::Polygon { points }, _) => points[0],
+        },
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum MouthSpot {
     /// On outer edge `edge` at parameter t.
@@ -1230,6 +1250,27 @@ mod tests {
         assert!(
             m.contains("crack 0 segment 1") && m.contains("folds back onto crack 0 segment 0"),
             "{m}"
+        );
+    }
+
+    #[test]
+    fn spot_point_is_the_nearest_boundary_point() {
+        let outer = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let holes = [Hole::Circle {
+            center: [0.5, 0.5],
+            radius: 0.1,
+        }];
+        let (spot, d) = locate_mouth(&outer, &holes, [0.98, 0.3]);
+        let q = spot_point(&outer, &holes, spot);
+        assert!(
+            (d - 0.02).abs() < 1e-12 && (q[0] - 1.0).abs() < 1e-12 && (q[1] - 0.3).abs() < 1e-12,
+            "{q:?}"
+        );
+        let (spot, d) = locate_mouth(&outer, &holes, [0.5, 0.65]);
+        let q = spot_point(&outer, &holes, spot);
+        assert!(
+            (d - 0.05).abs() < 1e-12 && (q[0] - 0.5).abs() < 1e-12 && (q[1] - 0.6).abs() < 1e-12,
+            "{q:?}"
         );
     }
 

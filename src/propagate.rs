@@ -175,13 +175,14 @@ enum Stop {
 impl Stop {
     fn describe(&self) -> String {
         match self {
-            Stop::WouldMerge(m) => return format!("stopped before merging cracks: {m}"),
-            Stop::EndOfLoad => "end of the load programme",
-            Stop::MaxIncrements => "maximum number of increments reached",
-            Stop::Cut => "the crack reached a free boundary: the body is cut",
-            Stop::CutAndFailed => "the body is cut and the last cohesive elements have failed",
+            Stop::WouldMerge(m) => format!("stopped before merging cracks: {m}"),
+            Stop::EndOfLoad => "end of the load programme".into(),
+            Stop::MaxIncrements => "maximum number of increments reached".into(),
+            Stop::Cut => "the crack reached a free boundary: the body is cut".into(),
+            Stop::CutAndFailed => {
+                "the body is cut and the last cohesive elements have failed".into()
+            }
         }
-        .to_string()
     }
 }
 
@@ -435,7 +436,7 @@ impl Run<'_> {
                 }
             }
             if cut {
-                return all_failed(s, mesh);
+                return all_failed(s);
             }
             triggered.clear();
             for (j, &tip) in growing.iter().enumerate() {
@@ -738,37 +739,10 @@ pub fn advance_tip(
         }
     }
     // Too close to the boundary sideways (running along it): end on its nearest point.
-    let mut nearest: Option<(f64, Point)> = None;
-    let consider = |poly: &[Point], nearest: &mut Option<(f64, Point)>| {
-        for i in 0..poly.len() {
-            let (_, q) = geometry::project_on_segment(point, poly[i], poly[(i + 1) % poly.len()]);
-            let d = dist(point, q);
-            if d < margin && nearest.map_or(true, |(bd, _)| d < bd) {
-                *nearest = Some((d, q));
-            }
-        }
-    };
-    consider(&g.outer, &mut nearest);
-    for h in &g.holes {
-        match h {
-            crate::case::Hole::Polygon { points } => consider(points, &mut nearest),
-            crate::case::Hole::Circle { center, radius } => {
-                let d = dist(point, *center);
-                if d - radius < margin && d > 0.0 {
-                    let q = [
-                        center[0] + (point[0] - center[0]) * radius / d,
-                        center[1] + (point[1] - center[1]) * radius / d,
-                    ];
-                    if nearest.map_or(true, |(bd, _)| d - radius < bd) {
-                        nearest = Some((d - radius, q));
-                    }
-                }
-            }
-        }
-    }
-    if let Some((_, q)) = nearest {
+    let (spot, d) = geometry::locate_mouth(&g.outer, &g.holes, point);
+    if d < margin {
         return Ok(TipStep {
-            point: q,
+            point: geometry::spot_point(&g.outer, &g.holes, spot),
             cut: true,
         });
     }
@@ -815,7 +789,7 @@ fn tip_pair(mesh: &Mesh, tip_node: u32) -> Option<usize> {
 }
 
 /// Have all cohesive elements failed (or are there none)?
-fn all_failed(s: &Solver, _mesh: &Mesh) -> bool {
+fn all_failed(s: &Solver) -> bool {
     s.n_cohesive_active() == 0
 }
 
