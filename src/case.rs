@@ -249,8 +249,11 @@ pub struct SolverFile {
     /// Threads for the time-step loop. Default 1.
     pub threads: Option<usize>,
     /// How each increment finds its trigger state: `"explicit"` (default; the explicit
-    /// cohesive dynamics up to the trigger) or `"quasi_static"` (one static linear-elastic
-    /// solve per increment, crack faces free, load scaled so the tip reaches the trigger).
+    /// cohesive dynamics up to the trigger), `"quasi_static"` (one static linear-elastic
+    /// solve per increment, crack faces free, load scaled so the tip reaches the trigger) or
+    /// `"quasi_static_cohesive"` (static linear elastic with the cohesive elements as secant
+    /// springs, their damage carried from increment to increment, load searched to the
+    /// trigger).
     pub method: Option<Method>,
     /// Explicit mode only: start iteration 0 at the static elastic state just below the
     /// first trigger instead of ramping up to it step by step. Default false. Refused for a
@@ -268,6 +271,10 @@ pub enum Method {
     /// Static linear elastic equilibrium per increment (LEFM: crack faces free), loads
     /// scaled proportionally until the trigger value equals the trigger stress.
     QuasiStatic,
+    /// Static linear elastic equilibrium per increment with the cohesive elements as
+    /// springs of their secant stiffness (damage grows with the load and never heals), the
+    /// proportional load searched until the trigger ([`crate::secant`]).
+    QuasiStaticCohesive,
 }
 
 impl Method {
@@ -276,7 +283,13 @@ impl Method {
         match self {
             Method::Explicit => "explicit",
             Method::QuasiStatic => "quasi_static",
+            Method::QuasiStaticCohesive => "quasi_static_cohesive",
         }
+    }
+
+    /// One of the static methods (no time stepping to the trigger).
+    pub fn is_static(self) -> bool {
+        matches!(self, Method::QuasiStatic | Method::QuasiStaticCohesive)
     }
 }
 
@@ -578,12 +591,10 @@ pub struct MeshSizes {
 impl MeshSizes {
     /// gmsh smoothing passes for `method`: the case's `mesh.smoothing`, else 1 for the
     /// explicit method (gmsh's default; better worst angles, a longer stable time step) and
-    /// 0 for the quasi-static one (no time step; about 40% less gmsh work per mesh).
+    /// 0 for the quasi-static ones (no time step; about 40% less gmsh work per mesh).
     pub fn smoothing_for(&self, method: Method) -> u32 {
-        self.smoothing.unwrap_or(match method {
-            Method::Explicit => 1,
-            Method::QuasiStatic => 0,
-        })
+        self.smoothing
+            .unwrap_or(if method.is_static() { 0 } else { 1 })
     }
 }
 

@@ -99,6 +99,7 @@ pub enum Command {
 pub enum MethodArg {
     Explicit,
     QuasiStatic,
+    QuasiStaticCohesive,
 }
 
 impl From<MethodArg> for tearpath::case::Method {
@@ -106,6 +107,7 @@ impl From<MethodArg> for tearpath::case::Method {
         match m {
             MethodArg::Explicit => tearpath::case::Method::Explicit,
             MethodArg::QuasiStatic => tearpath::case::Method::QuasiStatic,
+            MethodArg::QuasiStaticCohesive => tearpath::case::Method::QuasiStaticCohesive,
         }
     }
 }

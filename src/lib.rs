@@ -47,6 +47,7 @@ pub mod pipeline;
 pub mod plot;
 pub mod propagate;
 pub mod quasistatic;
+pub mod secant;
 pub mod sif;
 pub mod solver;
 pub mod statics;

@@ -19,6 +19,9 @@
 //!   mesh (crack faces free, LEFM) and scales the load until the tip reaches the trigger
 //!   ([`crate::quasistatic`]); there is no history to map. The direction, advance and write
 //!   steps are the same code.
+//! - quasi-static with cohesive springs: [`map_history`] carries the cohesive history over,
+//!   [`secant_solve_step`] finds the static state, the cohesive elements as secant springs,
+//!   at the load where a tip reaches the trigger ([`crate::secant`]).
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -37,7 +40,7 @@ use crate::finite_statics::{NewtonReport, NewtonSettings};
 use crate::mesh::Mesh;
 use crate::output::{self, Vtu};
 use crate::pipeline::{self, Meshed};
-use crate::quasistatic::{self, StaticField};
+use crate::quasistatic::{self, CohesiveStart, StaticField};
 use crate::solver::{Energies, RunEnd, Solver, SolverState};
 use crate::{geometry, gmsh, mapping};
 
@@ -214,7 +217,21 @@ pub struct RunSummary {
     pub remeshes: Vec<RemeshRecord>,
     /// `propagation.direction_state = equilibrium`: the static solves (none otherwise).
     pub equilibrium: Option<EquilibriumStats>,
+    /// `quasi_static_cohesive`: the work of the secant solves.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub secant: Option<SecantStats>,
     pub wall_s: WallTime,
+}
+
+/// The secant solves of a `quasi_static_cohesive` run (`summary.json`).
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct SecantStats {
+    /// Load factors evaluated by the load searches.
+    pub load_factors: usize,
+    /// Secant iterations of the accepted equilibria (one per increment).
+    pub iterations: usize,
+    /// Most springs (cohesive node pairs) on one mesh.
+    pub springs_max: usize,
 }
 
 /// The equilibrium direction state's static solves over a run (`summary.json`).
@@ -278,23 +295,27 @@ pub const COHESIVE_ZONE_MIN_ELEMENTS: f64 = 3.0;
 ///   (the same one-off grid, trigger ring 0.1 mm): the load when the tear starts is 1.7%
 ///   above the finest run's at h = 0.07 mm (ring at 1.4 h), 3.6% at 0.14 mm (0.71 h) and
 ///   11.6% at 0.196 mm (0.51 h);
-/// - a neo-Hookean case in the quasi-static mode: a small-strain LEFM approximation of a
-///   finite-strain cohesive model;
+/// - a neo-Hookean case in a quasi-static mode: a small-strain approximation of a
+///   finite-strain model (LEFM too, with the faces free);
 /// - the cohesive zone l_cz = E G_c / sigma_max^2 (method notes; Hillerborg's characteristic
 ///   length) spanning fewer than [`COHESIVE_ZONE_MIN_ELEMENTS`] tip elements: the softening
-///   traction profile is not resolved. Explicit mode only (the quasi-static mode has no
+///   traction profile is not resolved. Not in the quasi-static LEFM mode (it has no
 ///   cohesive elements).
 pub fn case_warnings(case: &Case) -> Vec<String> {
     let mut warnings = Vec::new();
-    if case.solver.method == Method::QuasiStatic
+    if case.solver.method.is_static()
         && case.material.model == crate::case::MaterialModel::NeoHookean
     {
-        warnings.push(
+        warnings.push(if case.solver.method == Method::QuasiStatic {
             "quasi-static on a neo-Hookean case: its small-strain moduli are used and the \
              crack faces are free (the cheap approximation; the tissue strains by tens of \
              percent before tearing and the cohesive zone is left out)"
-                .into(),
-        );
+                .into()
+        } else {
+            "quasi-static on a neo-Hookean case: its small-strain moduli are used (the cheap \
+             approximation; the tissue strains by tens of percent before tearing)"
+                .into()
+        });
     }
     let h = case.mesh.size_tip;
     let r_trig = case.propagation.trigger_radius;
@@ -305,7 +326,7 @@ pub fn case_warnings(case: &Case) -> Vec<String> {
              which depends on the mesh; make the trigger radius at least the tip size"
         ));
     }
-    if case.solver.method == Method::Explicit {
+    if case.solver.method != Method::QuasiStatic {
         let l_cz = case.material.young_modulus * case.cohesive.fracture_energy
             / (case.cohesive.strength * case.cohesive.strength);
         let n = l_cz / h;
@@ -407,14 +428,20 @@ pub fn run(case: &Case, out: &Path, opts: &RunOptions) -> Result<RunSummary> {
     let mut notes = Vec::new();
     let solve_case = match method {
         Method::Explicit => case.clone(),
-        Method::QuasiStatic => {
+        Method::QuasiStatic | Method::QuasiStaticCohesive => {
             quasistatic::proportional_ramp(case)?;
-            notes.push(
+            notes.push(if method == Method::QuasiStatic {
                 "quasi-static: one static linear elastic (small strain) solve per increment, crack \
                  faces free (LEFM, no cohesive elements), load scaled until the tip reaches the \
                  trigger stress"
-                    .into(),
-            );
+                    .into()
+            } else {
+                "quasi-static with cohesive springs: static linear elastic (small strain) \
+                 equilibria per increment, every cohesive element a spring of its secant \
+                 stiffness (damage carried from increment to increment, never healing), load \
+                 searched until the tip reaches the trigger; the cut body stops the run"
+                    .into()
+            });
             quasistatic::linear_case(case)
         }
     };
@@ -454,6 +481,7 @@ pub fn run(case: &Case, out: &Path, opts: &RunOptions) -> Result<RunSummary> {
             solver_steps: 0,
             remeshes: vec![],
             equilibrium: None,
+            secant: None,
             wall_s: WallTime::default(),
         },
         pvd: vec![],
@@ -523,6 +551,13 @@ impl Run<'_> {
                 Method::QuasiStatic => {
                     self.static_solve_step(&meshed.mesh, &mut solver, end_time)?
                 }
+                Method::QuasiStaticCohesive => {
+                    let floor = match previous.take() {
+                        Some(prev) => map_history(&prev, &meshed.mesh)?,
+                        None => solver.state()?.cohesive_delta_max,
+                    };
+                    self.secant_solve_step(&meshed.mesh, &mut solver, end_time, floor)?
+                }
             };
             self.write_step(k, &meshed, &solver)?;
             self.summary.iterations = k + 1;
@@ -547,7 +582,7 @@ impl Run<'_> {
                     Advanced::Geometry(shifts) => shifts,
                     Advanced::WouldMerge(m) => return Ok(Stop::WouldMerge(m)),
                 };
-            if method == Method::Explicit {
+            if method != Method::QuasiStatic {
                 previous = Some(Previous {
                     energies: solver.energies(),
                     state: solver.state()?,
@@ -556,10 +591,9 @@ impl Run<'_> {
                 });
             }
             k += 1;
-            // Quasi-static: the faces are free, so a cut body has nothing left to fail.
-            if self.cut
-                && (self.case.propagation.on_cut == OnCut::Stop || method == Method::QuasiStatic)
-            {
+            // Quasi-static: the faces are free, so a cut body has nothing left to fail; with
+            // cohesive springs the pieces would hang on them alone (K_b singular).
+            if self.cut && (self.case.propagation.on_cut == OnCut::Stop || method.is_static()) {
                 // Mesh the cut body once more so that its final geometry is on disk.
                 self.mesh_step(k)?;
                 self.summary.iterations = k + 1;
@@ -600,30 +634,13 @@ impl Run<'_> {
         let t0 = Instant::now();
         let old = &prev.state;
         let node_map = mapping::NodeMap::new(&prev.mesh, new_mesh)?;
-        // Arc lengths are measured from each crack's first point: a crack that grew at its
-        // start has all its old positions shifted by the new segment's length.
-        let mut old_mesh_shifted;
-        let old_mesh = if prev.s_shift.iter().any(|&d| d != 0.0) {
-            old_mesh_shifted = prev.mesh.clone();
-            for p in &mut old_mesh_shifted.pairs {
-                p.s_mid += prev.s_shift.get(p.crack).copied().unwrap_or(0.0);
-            }
-            &old_mesh_shifted
-        } else {
-            &prev.mesh
-        };
-        let flat_hist: Vec<f64> = old
-            .cohesive_delta_max
-            .iter()
-            .flat_map(|d| [d[0], d[1]])
-            .collect();
-        let hist = mapping::map_cohesive_history_k(old_mesh, &flat_hist, 2, new_mesh)?;
+        let hist = map_history(prev, new_mesh)?;
         let mapped = SolverState {
             time: old.time,
             step: old.step,
             u: node_map.apply(&old.u, 2)?,
             v: node_map.apply(&old.v, 2)?,
-            cohesive_delta_max: hist.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
+            cohesive_delta_max: hist,
             counters: old.counters,
         };
         solver.set_state(&mapped)?;
@@ -674,7 +691,14 @@ impl Run<'_> {
             return Ok(());
         };
         let (u, v) = field.state_at(reached.time);
-        quasistatic::set_static_state(solver, self.case, u, Some(v), reached.time, false)?;
+        quasistatic::set_static_state(
+            solver,
+            self.case,
+            u,
+            Some(v),
+            reached.time,
+            CohesiveStart::Keep,
+        )?;
         let e = solver.energies();
         self.summary.static_start = Some(StaticStartRecord {
             time_s: reached.time,
@@ -718,7 +742,128 @@ impl Run<'_> {
             }
         };
         let u = field.state_at(t).0;
-        quasistatic::set_static_state(solver, &self.solve_case, u, None, t, true)?;
+        quasistatic::set_static_state(solver, &self.solve_case, u, None, t, CohesiveStart::Free)?;
+        self.static_row(solver, t0)?;
+        Ok(end)
+    }
+
+    /// Solve (quasi-static with cohesive springs): reads the mesh and the cohesive history
+    /// `floor` mapped onto it; finds the smallest load, from the last trigger's up (the
+    /// programme never unloads), at which a growing tip reaches the trigger, every cohesive
+    /// element a spring of its secant stiffness and its damage grown with the load
+    /// ([`crate::secant`]). The solver then holds that state (v = 0, the grown history,
+    /// time t* on the programme) for the direction and write steps; one history row per
+    /// increment. The end of the load programme if no tip triggers before it.
+    fn secant_solve_step(
+        &mut self,
+        mesh: &Mesh,
+        solver: &mut Solver,
+        end_time: f64,
+        floor: Vec<[f64; 2]>,
+    ) -> Result<SolveEnd> {
+        let t0 = Instant::now();
+        let case = self.case;
+        let ramp_time = quasistatic::proportional_ramp(case)?;
+        let g_ref = crate::case::ramp_displacement(end_time, ramp_time);
+        let law = crate::cohesive::Bilinear::new(&case.cohesive);
+        let TriggerTips {
+            growing,
+            rings,
+            mut patches,
+            pairs: tip_pairs,
+        } = TriggerTips::new(mesh, case);
+        // The dofs the trigger reads: the nodes of every patch's recovery triangles.
+        let mut watch: Vec<usize> = patches
+            .iter()
+            .flat_map(|p| p.recovery_triangles().iter())
+            .flat_map(|&e| mesh.triangles[e as usize])
+            .flat_map(|v| [2 * v as usize, 2 * v as usize + 1])
+            .collect();
+        watch.sort_unstable();
+        watch.dedup();
+        let prob = crate::statics::StaticProblem::from_case(mesh, &self.solve_case, end_time)?;
+        let sys = crate::secant::CrackSystem::new(&prob, law, &floor, watch)?;
+        let (lambda, mu) = (case.material.lambda(), case.material.mu());
+        let mut u_buf = vec![0.0; 2 * mesh.n_nodes()];
+        // (tip, trigger value, value / limit) of every growing tip at an equilibrium.
+        let mut tip_ratios = |eq: &crate::secant::Secant| -> Vec<(usize, f64, f64)> {
+            sys.watched_displacement(eq, &mut u_buf);
+            growing
+                .iter()
+                .enumerate()
+                .map(|(j, &tip)| {
+                    let t = &mesh.tips[tip];
+                    let stress = |patch: &mut TipPatch| {
+                        patch.update_linear(&u_buf, lambda, mu);
+                        criterion::trigger_value(&*patch, t.position, t.direction, &rings)
+                    };
+                    let damage = tip_pairs[j].map(|p| {
+                        let h = eq.history[p];
+                        law.damage(h[0].max(h[1]))
+                    });
+                    let (value, limit) = trigger_check(case, damage, || stress(&mut patches[j]));
+                    (tip, value, value / limit)
+                })
+                .collect()
+        };
+        let lambda_from = self.load_factor.unwrap_or(0.0);
+        let reach = crate::secant::reach_trigger(&sys, lambda_from, 1.0, &floor, |eq| {
+            Ok(tip_ratios(eq)
+                .iter()
+                .map(|r| r.2)
+                .fold(f64::NEG_INFINITY, f64::max))
+        })
+        .map_err(|e| Error::Propagation {
+            increment: self.summary.increments,
+            message: format!("the static equilibrium with cohesive springs: {e}"),
+        })?;
+        let (eq, evaluations, end) = match reach {
+            crate::secant::Reach::Triggered {
+                eq, evaluations, ..
+            } => {
+                let ratios = tip_ratios(&eq);
+                let top = ratios.iter().map(|r| r.2).fold(f64::NEG_INFINITY, f64::max);
+                let tips = ratios
+                    .iter()
+                    .filter(|r| r.2 >= top * (1.0 - quasistatic::TIE))
+                    .map(|r| (r.0, r.1))
+                    .collect();
+                (eq, evaluations, SolveEnd::Triggered(tips))
+            }
+            crate::secant::Reach::NotReached {
+                eq, evaluations, ..
+            } => (eq, evaluations, SolveEnd::EndOfLoad),
+        };
+        let stats = self.summary.secant.get_or_insert_with(SecantStats::default);
+        stats.load_factors += evaluations;
+        stats.iterations += eq.iterations;
+        stats.springs_max = stats.springs_max.max(sys.n_springs());
+        self.load_factor = Some(eq.lambda);
+        let t = if matches!(end, SolveEnd::EndOfLoad) {
+            end_time
+        } else {
+            crate::case::ramp_time_at(eq.lambda * g_ref, ramp_time)
+        };
+        let u = sys.displacement(&eq)?;
+        let dissipated = crate::secant::dissipated(mesh, &law, case.thickness, &eq.history);
+        quasistatic::set_static_state(
+            solver,
+            &self.solve_case,
+            u,
+            None,
+            t,
+            CohesiveStart::Given {
+                history: eq.history,
+                dissipated,
+            },
+        )?;
+        self.static_row(solver, t0)?;
+        Ok(end)
+    }
+
+    /// The history row of a static state (one per increment) and the summary figures it
+    /// updates; adds the solve's wall time since `t0`.
+    fn static_row(&mut self, solver: &Solver, t0: Instant) -> Result<()> {
         let crack_length: f64 = self.geometry.cracks.iter().map(|c| c.length()).sum();
         let row = HistoryRow::sample(self.case, solver, crack_length);
         self.summary.peak_load_n = self.summary.peak_load_n.max(row.load_force.abs());
@@ -728,7 +873,7 @@ impl Run<'_> {
         self.summary.max_energy_balance_error = max_balance_error(&self.balance);
         self.summary.solver_steps = solver.steps();
         self.summary.wall_s.solving += t0.elapsed().as_secs_f64();
-        Ok(end)
+        Ok(())
     }
 
     /// Solve: advances the solver until a tip triggers, the cut body has failed, or the end
@@ -737,23 +882,12 @@ impl Run<'_> {
     fn solve_step(&mut self, mesh: &Mesh, solver: &mut Solver, end_time: f64) -> Result<SolveEnd> {
         let t0 = Instant::now();
         let case = self.case;
-        let settings = &case.propagation;
-        let growing: Vec<usize> = (0..mesh.tips.len())
-            .filter(|&i| mesh.tips[i].grows)
-            .collect();
-        let trigger_rings = crate::case::Propagation {
-            ring_radii: vec![settings.trigger_radius],
-            ..settings.clone()
-        };
-        let mut patches: Vec<TipPatch> = growing
-            .iter()
-            .map(|&i| TipPatch::new(mesh, mesh.tips[i].position, &trigger_rings.ring_radii))
-            .collect();
-        let tip_pairs: Vec<Option<usize>> = growing
-            .iter()
-            .map(|&i| tip_pair(mesh, mesh.tips[i].node))
-            .collect();
-        let trigger = case.propagation.trigger;
+        let TriggerTips {
+            growing,
+            rings: trigger_rings,
+            mut patches,
+            pairs: tip_pairs,
+        } = TriggerTips::new(mesh, case);
         let mut triggered: Vec<(usize, f64)> = Vec::new();
         let history = &mut self.history;
         let interval = case.solver.output_interval.unwrap_or(end_time / 1000.0);
@@ -791,17 +925,10 @@ impl Run<'_> {
                     });
                     criterion::trigger_value(&*patch, t.position, t.direction, &trigger_rings)
                 };
-                let (value, limit) = match trigger {
-                    Trigger::Stress(limit) => (stress(&mut patches[j]), limit),
-                    Trigger::Damage(limit) => {
-                        match tip_pairs[j].and_then(|p| s.cohesive_probe(p)) {
-                            Some(c) => (c.damage[0].max(c.damage[1]), limit),
-                            // A tip without a cohesive element (the initial notch) has no damage
-                            // to read: it triggers on the stress at the cohesive strength.
-                            None => (stress(&mut patches[j]), case.cohesive.strength),
-                        }
-                    }
-                };
+                let damage = tip_pairs[j]
+                    .and_then(|p| s.cohesive_probe(p))
+                    .map(|c| c.damage[0].max(c.damage[1]));
+                let (value, limit) = trigger_check(case, damage, || stress(&mut patches[j]));
                 if value >= limit {
                     triggered.push((tip, value));
                 }
@@ -859,7 +986,7 @@ impl Run<'_> {
         // In the quasi-static mode the solver already holds the static state (crack faces
         // free): that is the state the direction is taken on, whatever direction_state says.
         let state = match self.case.solver.method {
-            Method::QuasiStatic => DirectionState::Explicit,
+            Method::QuasiStatic | Method::QuasiStaticCohesive => DirectionState::Explicit,
             Method::Explicit => self.case.propagation.direction_state,
         };
         let values: Vec<[f64; 4]> = match state {
@@ -1247,12 +1374,86 @@ fn max_balance_error(samples: &[(f64, f64)]) -> f64 {
 pub const CHECK_EVERY: u64 = 10;
 
 /// What the loop keeps of the previous iteration.
+/// The cohesive history delta_max of `prev` on the pairs of `new_mesh`, by position along
+/// each crack (`mapping::map_cohesive_history_k`) \[m\]. Arc lengths are measured from each
+/// crack's first point: a crack that grew at its start has all its old positions shifted by
+/// the new segment's length.
+fn map_history(prev: &Previous, new_mesh: &Mesh) -> Result<Vec<[f64; 2]>> {
+    let mut old_mesh_shifted;
+    let old_mesh = if prev.s_shift.iter().any(|&d| d != 0.0) {
+        old_mesh_shifted = prev.mesh.clone();
+        for p in &mut old_mesh_shifted.pairs {
+            p.s_mid += prev.s_shift.get(p.crack).copied().unwrap_or(0.0);
+        }
+        &old_mesh_shifted
+    } else {
+        &prev.mesh
+    };
+    let flat: Vec<f64> = prev
+        .state
+        .cohesive_delta_max
+        .iter()
+        .flat_map(|d| [d[0], d[1]])
+        .collect();
+    let hist = mapping::map_cohesive_history_k(old_mesh, &flat, 2, new_mesh)?;
+    Ok(hist.chunks_exact(2).map(|c| [c[0], c[1]]).collect())
+}
+
 struct Previous {
     mesh: Mesh,
     state: SolverState,
     energies: Energies,
     /// Per crack: length added at its first point.
     s_shift: Vec<f64>,
+}
+
+/// The growing tips of a mesh and what the trigger reads at each: the patch of triangles
+/// around the tip (the ring stress) and the cohesive pair that ends at it (the damage).
+struct TriggerTips<'m> {
+    /// Indices into `mesh.tips`.
+    growing: Vec<usize>,
+    /// The propagation settings with the trigger ring as the only ring.
+    rings: crate::case::Propagation,
+    patches: Vec<TipPatch<'m>>,
+    pairs: Vec<Option<usize>>,
+}
+
+impl<'m> TriggerTips<'m> {
+    fn new(mesh: &'m Mesh, case: &Case) -> Self {
+        let rings = crate::case::Propagation {
+            ring_radii: vec![case.propagation.trigger_radius],
+            ..case.propagation.clone()
+        };
+        let growing: Vec<usize> = (0..mesh.tips.len())
+            .filter(|&i| mesh.tips[i].grows)
+            .collect();
+        let patches = growing
+            .iter()
+            .map(|&i| TipPatch::new(mesh, mesh.tips[i].position, &rings.ring_radii))
+            .collect();
+        let pairs = growing
+            .iter()
+            .map(|&i| tip_pair(mesh, mesh.tips[i].node))
+            .collect();
+        TriggerTips {
+            growing,
+            rings,
+            patches,
+            pairs,
+        }
+    }
+}
+
+/// (trigger value, its limit) of one tip: the ring stress against the trigger stress, or the
+/// damage of the tip's cohesive element against the threshold. A tip without a cohesive
+/// element (the initial notch) has no damage to read: it triggers on the stress at the
+/// cohesive strength.
+fn trigger_check(case: &Case, damage: Option<f64>, stress: impl FnOnce() -> f64) -> (f64, f64) {
+    match (case.propagation.trigger, damage) {
+        (Trigger::Stress(limit), _) => (stress(), limit),
+        (Trigger::Damage(limit), Some(d)) => (d, limit),
+        (Trigger::Damage(_), None) => (stress(), case.cohesive.strength),
+    }
 }
 
 /// The cohesive pair that ends at the tip node, if any.
@@ -1464,6 +1665,9 @@ mod tests {
         // The quasi-static mode has no cohesive elements: only the trigger ring is reported.
         case.solver.method = Method::QuasiStatic;
         assert_eq!(case_warnings(&case).len(), 1);
+        // With cohesive springs it has: both.
+        case.solver.method = Method::QuasiStaticCohesive;
+        assert_eq!(case_warnings(&case).len(), 2);
         // Exactly 3 elements and a ring at one tip size pass.
         case.solver.method = Method::Explicit;
         case.mesh.size_tip = 0.1 / 3.0;

@@ -196,19 +196,33 @@ impl StaticField {
     }
 }
 
-/// Put `solver` in the state (u, v) at time `t`, resuming its step count and cohesive
-/// history, with the crack faces free if `faces_free` (every cohesive element removed).
-/// `v = None` is a static snapshot: every velocity zero, the prescribed nodes' too
-/// ([`Solver::hold_still`]).
-/// The energy counters declare the state reached by work: W_ext = strain + kinetic +
-/// stored cohesive energy, no dissipation, so the energy balance starts at zero error.
+/// The cohesive history [`set_static_state`] leaves in the solver.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CohesiveStart {
+    /// The solver's own.
+    Keep,
+    /// Every cohesive element removed: the crack faces free.
+    Free,
+    /// This delta_max per mesh pair \[m\], with the energy its damage has dissipated \[J\].
+    Given {
+        history: Vec<[f64; 2]>,
+        dissipated: f64,
+    },
+}
+
+/// Put `solver` in the state (u, v) at time `t`, resuming its step count, with the cohesive
+/// history `cohesive`. `v = None` is a static snapshot: every velocity zero, the prescribed
+/// nodes' too ([`Solver::hold_still`]).
+/// The energy counters declare the state reached by work: W_ext = strain + kinetic + stored
+/// cohesive energy + the dissipation of a given history, so the energy balance starts at
+/// zero error.
 pub fn set_static_state(
     solver: &mut Solver,
     case: &Case,
     u: Vec<f64>,
     v: Option<Vec<f64>>,
     t: f64,
-    faces_free: bool,
+    cohesive: CohesiveStart,
 ) -> Result<()> {
     let mut s = solver.state()?;
     let still = v.is_none();
@@ -216,10 +230,21 @@ pub fn set_static_state(
     s.u = u;
     s.time = t;
     s.counters = EnergyCounters::default();
-    if faces_free {
-        let df = case.cohesive.delta_f();
-        for d in &mut s.cohesive_delta_max {
-            *d = [df, df];
+    let mut dissipated = 0.0;
+    match cohesive {
+        CohesiveStart::Keep => {}
+        CohesiveStart::Free => {
+            let df = case.cohesive.delta_f();
+            for d in &mut s.cohesive_delta_max {
+                *d = [df, df];
+            }
+        }
+        CohesiveStart::Given {
+            history,
+            dissipated: w,
+        } => {
+            s.cohesive_delta_max = history;
+            dissipated = w;
         }
     }
     solver.set_state(&s)?;
@@ -228,7 +253,8 @@ pub fn set_static_state(
     }
     let e = solver.energies();
     solver.set_counters(EnergyCounters {
-        external_work: e.strain + e.kinetic + e.cohesive_elastic,
+        external_work: e.strain + e.kinetic + e.cohesive_elastic + dissipated,
+        cohesive_dissipated: dissipated,
         ..EnergyCounters::default()
     });
     Ok(())

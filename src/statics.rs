@@ -35,7 +35,7 @@
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Col, Side};
+use faer::Side;
 
 use crate::element::T3;
 use crate::error::{Error, Result};
@@ -222,9 +222,22 @@ impl<'a> StaticProblem<'a> {
     /// Solve K u = f. Returns u, flat `[u_x0, u_y0, u_x1, ...]` \[m\], prescribed values
     /// included.
     pub fn solve(&self) -> Result<Vec<f64>> {
+        match self.factor()? {
+            Some(f) => f.solution(),
+            None => Ok(self
+                .fixed_values()?
+                .iter()
+                .map(|&v| if v.is_nan() { 0.0 } else { v })
+                .collect()),
+        }
+    }
+
+    /// Assemble K_ff and the right-hand side f_f - K_fp u_p, and factorise K_ff (sparse
+    /// Cholesky). `None` if every dof is prescribed. The factor solves further right-hand
+    /// sides on the same mesh and conditions ([`Factored::solve_free`]).
+    pub fn factor(&self) -> Result<Option<Factored>> {
         let mesh = self.mesh;
-        let n = mesh.n_nodes();
-        let ndof = 2 * n;
+        let ndof = 2 * mesh.n_nodes();
         // Prescribed values; NaN marks a free dof.
         let fixed = self.fixed_values()?;
         self.check_constraints(&fixed)?;
@@ -232,11 +245,11 @@ impl<'a> StaticProblem<'a> {
         let DofNumbering {
             free,
             dof_of,
-            start: mut u,
+            start: u,
         } = DofNumbering::new(&fixed);
         let nfree = dof_of.len();
         if nfree == 0 {
-            return Ok(u);
+            return Ok(None);
         }
 
         let f_ext = self.external_force();
@@ -246,7 +259,6 @@ impl<'a> StaticProblem<'a> {
                 rhs[free[d] as usize] = f_ext[d];
             }
         }
-
         // Assembly: lower triangle of K_ff as triplets; K_fp u_p moved to the right.
         let mut trip: Vec<Triplet<usize, usize, f64>> =
             Vec::with_capacity(mesh.triangles.len() * 21 + self.springs.len() * 36);
@@ -313,22 +325,13 @@ impl<'a> StaticProblem<'a> {
             }
             other => Error::StaticSolve(format!("sparse Cholesky factorisation failed: {other:?}")),
         })?;
-        let b = Col::<f64>::from_fn(nfree, |i| rhs[i]);
-        let x = llt.solve(&b);
-        for d in 0..ndof {
-            if free[d] != FREE_NONE {
-                let v = x[free[d] as usize];
-                if !v.is_finite() {
-                    return Err(Error::StaticSolve(format!(
-                        "the solution is not finite at node {} component {}: the system is singular",
-                        d / 2,
-                        d % 2
-                    )));
-                }
-                u[d] = v;
-            }
-        }
-        Ok(u)
+        Ok(Some(Factored {
+            llt,
+            free,
+            dof_of,
+            start: u,
+            rhs,
+        }))
     }
 
     /// Every connected piece (by triangles and springs) must have its rigid modes blocked.
@@ -442,6 +445,75 @@ impl<'a> StaticProblem<'a> {
             }
         }
         Ok(())
+    }
+}
+
+/// The factorised K_ff of a [`StaticProblem`] (Dirichlet dofs eliminated), with its
+/// right-hand side: solves the problem and further right-hand sides on the same mesh.
+pub struct Factored {
+    llt: faer::sparse::linalg::solvers::Llt<usize, f64>,
+    /// Free index of each dof, or [`FREE_NONE`] where prescribed.
+    free: Vec<u32>,
+    /// Dof of each free index.
+    dof_of: Vec<usize>,
+    /// The prescribed values, 0 on the free dofs \[m\].
+    start: Vec<f64>,
+    /// f_f - K_fp u_p \[N\].
+    rhs: Vec<f64>,
+}
+
+impl Factored {
+    /// Number of free dofs.
+    pub fn n_free(&self) -> usize {
+        self.dof_of.len()
+    }
+
+    /// The free index of `dof`, `None` where it is prescribed.
+    pub fn free_index(&self, dof: usize) -> Option<usize> {
+        self.free
+            .get(dof)
+            .filter(|&&f| f != FREE_NONE)
+            .map(|&f| f as usize)
+    }
+
+    /// The prescribed displacements, 0 on the free dofs \[m\] (flat, every dof).
+    pub fn prescribed(&self) -> &[f64] {
+        &self.start
+    }
+
+    /// The problem's right-hand side on the free dofs, f_f - K_fp u_p \[N\].
+    pub fn rhs(&self) -> &[f64] {
+        &self.rhs
+    }
+
+    /// Solve K_ff X = B in place for the columns of `b` (free dofs, n_free rows).
+    pub fn solve_free(&self, b: faer::MatMut<'_, f64>) {
+        self.llt.solve_in_place(b);
+    }
+
+    /// The solution u of the problem: every dof, prescribed values included \[m\].
+    pub fn solution(&self) -> Result<Vec<f64>> {
+        self.expand(&self.rhs, 1.0)
+    }
+
+    /// `scale x` the prescribed values plus K_ff^-1 `rhs` on the free dofs: every dof \[m\];
+    /// an error if a value is not finite (a singular system).
+    pub fn expand(&self, rhs: &[f64], scale: f64) -> Result<Vec<f64>> {
+        let mut b = faer::Mat::<f64>::from_fn(self.n_free(), 1, |i, _| rhs[i]);
+        self.solve_free(b.as_mut());
+        let mut u: Vec<f64> = self.start.iter().map(|v| scale * v).collect();
+        for (i, &d) in self.dof_of.iter().enumerate() {
+            let v = b[(i, 0)];
+            if !v.is_finite() {
+                return Err(Error::StaticSolve(format!(
+                    "the solution is not finite at node {} component {}: the system is singular",
+                    d / 2,
+                    d % 2
+                )));
+            }
+            u[d] = v;
+        }
+        Ok(u)
     }
 }
 

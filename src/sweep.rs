@@ -697,7 +697,10 @@ fn read_outcome(dir: &Path) -> std::result::Result<(String, String), String> {
 /// Relative cost estimate of a point (finest first when scheduling): elements x steps.
 fn cost(p: &Point) -> f64 {
     let h = p.size_tip.unwrap_or(1.0);
-    let quasi = p.method.as_deref() == Some("quasi_static");
+    let quasi = p
+        .method
+        .as_deref()
+        .is_some_and(|m| m.starts_with("quasi_static"));
     let t = if quasi {
         0.05
     } else {

@@ -24,7 +24,7 @@ use block::{block_case, read_json};
 
 use tearpath::case::{Case, Method, STATIC_START_FRACTION};
 use tearpath::propagate::{run, RunOptions};
-use tearpath::quasistatic::{set_static_state, trigger_stress, StaticField};
+use tearpath::quasistatic::{set_static_state, trigger_stress, CohesiveStart, StaticField};
 use tearpath::solver::Solver;
 
 #[test]
@@ -48,7 +48,7 @@ fn static_start_state_equals_the_explicit_ramp_up_state() {
     // B: the static start at A's time (A's last step may pass t* by less than dt).
     let mut b = Solver::new(mesh, &case).unwrap();
     let (u, v) = field.state_at(a.time());
-    set_static_state(&mut b, &case, u, Some(v), a.time(), false).unwrap();
+    set_static_state(&mut b, &case, u, Some(v), a.time(), CohesiveStart::Keep).unwrap();
 
     assert!(a.steps() > 1000 && b.steps() == 0, "A stepped, B did not");
     let (ea, eb) = (a.energies(), b.energies());

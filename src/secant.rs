@@ -1,0 +1,726 @@
+//! Static equilibrium with the cohesive elements kept as secant springs, and the load at
+//! which a tip reaches the trigger: the solve step of the `quasi_static_cohesive` method.
+//!
+//! The crack faces of a cohesive segment are joined, at each node pair of each cohesive
+//! element, by a spring of the bilinear law's secant stiffness at its history (lumped at
+//! the node pairs, as the explicit solver integrates them, [`crate::solver`]):
+//!
+//! ```text
+//!   p0 ------- p1     plus face      slot (e, a): element e, node pair a = (m_a, p_a)
+//!   m0 ------- m1     minus face     weight w = t L / 2, frame n, t of the reference edge
+//!
+//!   C_ea = w (k_n n n^T + k_t t t^T)                                   [N/m]
+//!   k_n = K_s(delta_max) (open, [[u]].n >= 0), K_c (closed);  k_t = beta^2 K_s(delta_max)
+//! ```
+//!
+//! # Condensation onto the jumps
+//! The springs act only on the jumps j_q = u(p_q) - u(m_q) of the distinct node pairs q
+//! (two elements meeting at a node pair add their C). With U the map from jumps to dofs
+//! (+1 on p_q, -1 on m_q), K_b the stiffness of the body with every crack face free and
+//! K_s the block-diagonal spring stiffness, equilibrium at load factor lambda is
+//!
+//! ```text
+//!   K_b u + U K_s j = lambda r,     j = U^T u
+//!   u = lambda u_0 - Z K_s j,       u_0 = K_b^-1 r,  Z = K_b^-1 U  (free dofs)
+//!   (I + G K_s) j = lambda j_0,     G = U^T Z,  j_0 = U^T u_0
+//! ```
+//!
+//! K_b is factorised once per mesh and G (2 |P| x 2 |P|) costs one solve per jump
+//! component; every secant iteration then solves only the small dense system. The
+//! displacement of the dofs the trigger reads comes from the stored rows of Z, the full u
+//! (for the direction and the written fields) from one more solve. The loads must be
+//! proportional (one ramp time, displacements only, [`crate::quasistatic`]): the
+//! prescribed values and r scale with lambda = g(t) / g(t_ref).
+//!
+//! # Secant iteration (damage)
+//! At lambda, from the history H_0 of the last equilibrium below it (damage never heals):
+//! solve with K_s(H), set H <- max(H, delta(j)) and the contact state from the sign of the
+//! normal jump, repeat until no secant stiffness changes by more than [`SECANT_TOL`] K_0
+//! and no contact state flips. The secant stiffnesses only fall, so the iteration is
+//! monotone and bounded; a node pair opened past delta_f carries nothing (failed).
+//!
+//! # Load search (trigger)
+//! With the damage frozen the problem is linear, so the trigger ratio r = max over tips of
+//! (trigger value / its limit) is proportional to lambda: from the last equilibrium below
+//! the trigger (lambda_lo, r_lo) the frozen prediction is lambda_lo / r_lo. Damage growth
+//! makes r grow faster than that, so the prediction brackets the trigger from above; the
+//! bracket is closed by regula falsi (Illinois) until r is within [`TRIGGER_TOL`] above 1.
+//! Every evaluation below the trigger becomes the new floor (the load only grows).
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::cohesive::Bilinear;
+use crate::error::{Error, Result};
+use crate::mesh::Mesh;
+use crate::statics::{Factored, StaticProblem};
+
+/// The iteration stops when no secant stiffness changes by more than this fraction of K_0
+/// \[-\].
+pub const SECANT_TOL: f64 = 1e-6;
+
+/// Secant iterations allowed per load factor.
+pub const MAX_SECANT_ITERATIONS: usize = 400;
+
+/// The trigger state is accepted when the trigger ratio is in \[1, 1 + TRIGGER_TOL\] \[-\].
+pub const TRIGGER_TOL: f64 = 1e-3;
+
+/// Load factors evaluated per search at most.
+pub const MAX_EVALUATIONS: usize = 60;
+
+/// One spring: node pair `end` of the cohesive element on mesh pair `pair`.
+#[derive(Debug, Clone, Copy)]
+struct Slot {
+    pair: usize,
+    end: usize,
+    /// Index of its node pair.
+    q: usize,
+    /// t L / 2 \[m^2\].
+    w: f64,
+    /// Unit normal (minus to plus face) and tangent of the reference edge.
+    n: [f64; 2],
+    t: [f64; 2],
+}
+
+/// The condensed system of one mesh (module doc).
+pub struct CrackSystem {
+    factored: Factored,
+    law: Bilinear,
+    slots: Vec<Slot>,
+    /// G = U^T K_b^-1 U \[m/N\].
+    g: DMatrix<f64>,
+    /// j_0 at lambda = 1 \[m\].
+    j0: DVector<f64>,
+    /// Watched dofs, and Z restricted to them (rows in that order) \[m/N\].
+    watch: Vec<usize>,
+    z_watch: DMatrix<f64>,
+    /// u_0 at lambda = 1, every dof \[m\].
+    u0: Vec<f64>,
+    /// Node pairs (m, p) by index q.
+    node_pairs: Vec<[usize; 2]>,
+}
+
+/// A converged secant equilibrium at one load factor.
+#[derive(Debug, Clone)]
+pub struct Secant {
+    /// lambda \[-\].
+    pub lambda: f64,
+    /// Jumps, 2 per node pair \[m\].
+    j: DVector<f64>,
+    /// History delta_max per mesh pair and node pair \[m\] (the floor's, grown).
+    pub history: Vec<[f64; 2]>,
+    /// Contact state per slot.
+    closed: Vec<bool>,
+    /// K_s j, 2 per node pair \[N\].
+    force: DVector<f64>,
+    /// Secant iterations it took.
+    pub iterations: usize,
+}
+
+impl CrackSystem {
+    /// Factorise K_b of `prob` (its springs must be empty: the crack faces free), set up a
+    /// slot for each node pair of every pair of `mesh` that is cohesive and not failed in
+    /// `history` (delta_max per mesh pair \[m\]), and keep Z's rows for the dofs `watch`.
+    pub fn new(
+        prob: &StaticProblem<'_>,
+        law: Bilinear,
+        history: &[[f64; 2]],
+        watch: Vec<usize>,
+    ) -> Result<CrackSystem> {
+        let mesh: &Mesh = prob.mesh;
+        if !prob.springs.is_empty() {
+            return Err(Error::StaticSolve(
+                "the condensed cohesive system takes the crack faces free in K_b; got springs"
+                    .into(),
+            ));
+        }
+        if history.len() != mesh.pairs.len() {
+            return Err(Error::StaticSolve(format!(
+                "cohesive history has {} entries, the mesh {} crack pairs",
+                history.len(),
+                mesh.pairs.len()
+            )));
+        }
+        let factored = prob.factor()?.ok_or_else(|| {
+            Error::StaticSolve("every dof is prescribed: nothing to solve".into())
+        })?;
+        let mut slots = Vec::new();
+        let mut node_pairs: Vec<[usize; 2]> = Vec::new();
+        let mut index = std::collections::HashMap::new();
+        for (e, pair) in mesh.pairs.iter().enumerate() {
+            let h = history[e];
+            if !pair.cohesive || (h[0] >= law.delta_f && h[1] >= law.delta_f) {
+                continue;
+            }
+            let [m0, m1, p0, p1] = pair.nodes.map(|v| v as usize);
+            let (xa, xb) = (mesh.nodes[m0], mesh.nodes[m1]);
+            let l = ((xb[0] - xa[0]).powi(2) + (xb[1] - xa[1]).powi(2)).sqrt();
+            if !(l > 0.0) {
+                return Err(Error::StaticSolve(format!(
+                    "crack pair {e} (nodes {:?}) has zero length",
+                    pair.nodes
+                )));
+            }
+            let t = [(xb[0] - xa[0]) / l, (xb[1] - xa[1]) / l];
+            for (end, mp) in [[m0, p0], [m1, p1]].into_iter().enumerate() {
+                let q = *index.entry(mp).or_insert_with(|| {
+                    node_pairs.push(mp);
+                    node_pairs.len() - 1
+                });
+                slots.push(Slot {
+                    pair: e,
+                    end,
+                    q,
+                    w: 0.5 * l * prob.thickness,
+                    n: [-t[1], t[0]],
+                    t,
+                });
+            }
+        }
+        let u0 = factored.solution()?;
+        let nj = 2 * node_pairs.len();
+        let j0 = DVector::from_fn(nj, |r, _| {
+            let ([m, p], c) = (node_pairs[r / 2], r % 2);
+            u0[2 * p + c] - u0[2 * m + c]
+        });
+        // Z = K_b^-1 U, column block by column block: G = U^T Z and Z's watched rows.
+        let nf = factored.n_free();
+        let mut g = DMatrix::zeros(nj, nj);
+        let mut z_watch = DMatrix::zeros(watch.len(), nj);
+        const CHUNK: usize = 32;
+        let free = |d: usize| factored.free_index(d);
+        let mut b = faer::Mat::<f64>::zeros(nf, CHUNK.min(nj.max(1)));
+        for c0 in (0..nj).step_by(CHUNK) {
+            let nc = CHUNK.min(nj - c0);
+            b.resize_with(nf, nc, |_, _| 0.0);
+            b.fill(0.0);
+            for k in 0..nc {
+                let ([m, p], c) = (node_pairs[(c0 + k) / 2], (c0 + k) % 2);
+                if let Some(i) = free(2 * p + c) {
+                    b[(i, k)] += 1.0;
+                }
+                if let Some(i) = free(2 * m + c) {
+                    b[(i, k)] -= 1.0;
+                }
+            }
+            factored.solve_free(b.as_mut());
+            let z = |d: usize, k: usize| free(d).map_or(0.0, |i| b[(i, k)]);
+            for k in 0..nc {
+                for r in 0..nj {
+                    let ([m, p], c) = (node_pairs[r / 2], r % 2);
+                    g[(r, c0 + k)] = z(2 * p + c, k) - z(2 * m + c, k);
+                }
+                for (r, &d) in watch.iter().enumerate() {
+                    z_watch[(r, c0 + k)] = z(d, k);
+                }
+            }
+        }
+        if g.iter().any(|v| !v.is_finite()) {
+            return Err(Error::StaticSolve(
+                "the crack-face flexibility G is not finite: the body with its crack faces free \
+                 is singular"
+                    .into(),
+            ));
+        }
+        Ok(CrackSystem {
+            factored,
+            law,
+            slots,
+            g,
+            j0,
+            watch,
+            z_watch,
+            u0,
+            node_pairs,
+        })
+    }
+
+    /// Number of springs (cohesive node pairs of elements that have not failed).
+    pub fn n_springs(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// The secant equilibrium at load factor `lambda` from the history `floor` (module doc).
+    /// `closed` is the contact state to start from (one per slot; `None`: all open).
+    pub fn equilibrium(
+        &self,
+        lambda: f64,
+        floor: &[[f64; 2]],
+        closed: Option<&[bool]>,
+    ) -> Result<Secant> {
+        let law = &self.law;
+        let mut history = floor.to_vec();
+        let mut closed = closed
+            .filter(|c| c.len() == self.slots.len())
+            .map_or_else(|| vec![false; self.slots.len()], |c| c.to_vec());
+        let rhs = &self.j0 * lambda;
+        for it in 1..=MAX_SECANT_ITERATIONS {
+            let ks = self.spring_blocks(&history, &closed);
+            let j = self.solve_jumps(&ks, &rhs).ok_or_else(|| {
+                Error::StaticSolve(format!(
+                    "the condensed crack system is singular at load factor {lambda:.6e}"
+                ))
+            })?;
+            if j.iter().any(|v| !v.is_finite()) {
+                return Err(Error::StaticSolve(format!(
+                    "the crack-face jumps are not finite at load factor {lambda:.6e}"
+                )));
+            }
+            let (mut change, mut flips) = (0.0f64, 0usize);
+            for (s, slot) in self.slots.iter().enumerate() {
+                let d = [j[2 * slot.q], j[2 * slot.q + 1]];
+                let dn = d[0] * slot.n[0] + d[1] * slot.n[1];
+                let dt = d[0] * slot.t[0] + d[1] * slot.t[1];
+                let h = &mut history[slot.pair][slot.end];
+                let grown = h.max(law.effective(dn, dt));
+                change = change.max((law.secant(grown) - law.secant(*h)).abs() / law.k0);
+                *h = grown;
+                if (dn < 0.0) != closed[s] {
+                    closed[s] = dn < 0.0;
+                    flips += 1;
+                }
+            }
+            if change <= SECANT_TOL && flips == 0 {
+                let force = Self::forces(&ks, &j);
+                return Ok(Secant {
+                    lambda,
+                    j,
+                    history,
+                    closed,
+                    force,
+                    iterations: it,
+                });
+            }
+        }
+        Err(Error::StaticSolve(format!(
+            "the secant iteration of the cohesive springs did not converge in \
+             {MAX_SECANT_ITERATIONS} iterations at load factor {lambda:.6e} (damage or contact \
+             keeps changing)"
+        )))
+    }
+
+    /// The linear response at `lambda` with the springs of `floor` frozen (one solve, all
+    /// contacts open, the history not grown): the prediction of the load search.
+    pub fn frozen(&self, lambda: f64, floor: &[[f64; 2]]) -> Secant {
+        let closed = vec![false; self.slots.len()];
+        let ks = self.spring_blocks(floor, &closed);
+        let rhs = &self.j0 * lambda;
+        let j = self
+            .solve_jumps(&ks, &rhs)
+            .unwrap_or_else(|| rhs.clone() * f64::NAN);
+        let force = Self::forces(&ks, &j);
+        Secant {
+            lambda,
+            j,
+            history: floor.to_vec(),
+            closed,
+            force,
+            iterations: 1,
+        }
+    }
+
+    /// j from (I + G K_s) j = rhs (dense LU with partial pivoting); `None` if singular.
+    /// No springs: no jumps.
+    fn solve_jumps(&self, ks: &[[[f64; 2]; 2]], rhs: &DVector<f64>) -> Option<DVector<f64>> {
+        if rhs.is_empty() {
+            return Some(DVector::zeros(0));
+        }
+        self.system_matrix(ks).lu().solve(rhs)
+    }
+
+    /// I + G K_s.
+    fn system_matrix(&self, ks: &[[[f64; 2]; 2]]) -> DMatrix<f64> {
+        let nj = self.j0.len();
+        let mut a = DMatrix::<f64>::identity(nj, nj);
+        for (q, kq) in ks.iter().enumerate() {
+            for r in 0..nj {
+                let (g0, g1) = (self.g[(r, 2 * q)], self.g[(r, 2 * q + 1)]);
+                a[(r, 2 * q)] += g0 * kq[0][0] + g1 * kq[1][0];
+                a[(r, 2 * q + 1)] += g0 * kq[0][1] + g1 * kq[1][1];
+            }
+        }
+        a
+    }
+
+    /// K_s j per node pair \[N\].
+    fn forces(ks: &[[[f64; 2]; 2]], j: &DVector<f64>) -> DVector<f64> {
+        let mut force = DVector::zeros(j.len());
+        for (q, kq) in ks.iter().enumerate() {
+            for r in 0..2 {
+                force[2 * q + r] = kq[r][0] * j[2 * q] + kq[r][1] * j[2 * q + 1];
+            }
+        }
+        force
+    }
+
+    /// 2 x 2 spring stiffness per node pair (sum over its slots) \[N/m\].
+    fn spring_blocks(&self, history: &[[f64; 2]], closed: &[bool]) -> Vec<[[f64; 2]; 2]> {
+        let law = &self.law;
+        let mut ks = vec![[[0.0; 2]; 2]; self.node_pairs.len()];
+        for (s, slot) in self.slots.iter().enumerate() {
+            let k_s = law.secant(history[slot.pair][slot.end]);
+            let k_n = if closed[s] { law.k_contact } else { k_s };
+            let k_t = law.beta2 * k_s;
+            let b = &mut ks[slot.q];
+            for r in 0..2 {
+                for c in 0..2 {
+                    b[r][c] += slot.w * (k_n * slot.n[r] * slot.n[c] + k_t * slot.t[r] * slot.t[c]);
+                }
+            }
+        }
+        ks
+    }
+
+    /// Write the displacement of the watched dofs at `eq` into `u` (every dof; the others
+    /// are left as they are) \[m\].
+    pub fn watched_displacement(&self, eq: &Secant, u: &mut [f64]) {
+        let zf = &self.z_watch * &eq.force;
+        for (r, &d) in self.watch.iter().enumerate() {
+            u[d] = eq.lambda * self.u0[d] - zf[r];
+        }
+    }
+
+    /// The displacement of every dof at `eq` \[m\] (one more solve with K_b).
+    pub fn displacement(&self, eq: &Secant) -> Result<Vec<f64>> {
+        let mut rhs: Vec<f64> = self.factored.rhs().iter().map(|r| eq.lambda * r).collect();
+        for (q, &[m, p]) in self.node_pairs.iter().enumerate() {
+            for c in 0..2 {
+                let f = eq.force[2 * q + c];
+                if let Some(i) = self.factored.free_index(2 * p + c) {
+                    rhs[i] -= f;
+                }
+                if let Some(i) = self.factored.free_index(2 * m + c) {
+                    rhs[i] += f;
+                }
+            }
+        }
+        self.factored.expand(&rhs, eq.lambda)
+    }
+}
+
+/// Energy dissipated by the damage of the cohesive pairs of `mesh` at history `h` (delta_max
+/// per mesh pair \[m\]) \[J\]: the sum over node pairs of t L / 2 x D(delta_max), the
+/// bilinear law's dissipation per unit area (G_c where failed).
+pub fn dissipated(mesh: &Mesh, law: &Bilinear, thickness: f64, h: &[[f64; 2]]) -> f64 {
+    mesh.pairs
+        .iter()
+        .zip(h)
+        .filter(|(p, _)| p.cohesive)
+        .map(|(p, h)| {
+            let [m0, m1, ..] = p.nodes.map(|v| v as usize);
+            let (xa, xb) = (mesh.nodes[m0], mesh.nodes[m1]);
+            let l = ((xb[0] - xa[0]).powi(2) + (xb[1] - xa[1]).powi(2)).sqrt();
+            0.5 * l * thickness * (law.dissipated(h[0]) + law.dissipated(h[1]))
+        })
+        .sum()
+}
+
+/// How a load search ended.
+#[derive(Debug, Clone)]
+pub enum Reach {
+    /// The trigger ratio reached 1 at this equilibrium (ratio in \[1, 1 + TRIGGER_TOL\]
+    /// unless the damage jumped across the trigger between two load factors closer than
+    /// 1e-9 apart).
+    Triggered {
+        eq: Secant,
+        ratio: f64,
+        evaluations: usize,
+    },
+    /// The ratio stays below 1 up to `lambda_max`; the equilibrium there.
+    NotReached {
+        eq: Secant,
+        ratio: f64,
+        evaluations: usize,
+    },
+}
+
+/// Find the smallest load factor in \[`lambda_from`, `lambda_max`\] at which `ratio` (the
+/// trigger ratio of an equilibrium) reaches 1, from the history `floor` at `lambda_from`
+/// (module doc).
+pub fn reach_trigger(
+    sys: &CrackSystem,
+    lambda_from: f64,
+    lambda_max: f64,
+    floor: &[[f64; 2]],
+    mut ratio: impl FnMut(&Secant) -> Result<f64>,
+) -> Result<Reach> {
+    let mut evaluations = 0;
+    let mut eval = |eq: Secant| -> Result<(Secant, f64)> {
+        evaluations += 1;
+        if evaluations > MAX_EVALUATIONS {
+            return Err(Error::StaticSolve(format!(
+                "the load search for the trigger did not close in {MAX_EVALUATIONS} load \
+                 factors (last {:.6e})",
+                eq.lambda
+            )));
+        }
+        let r = ratio(&eq)?;
+        if !r.is_finite() {
+            return Err(Error::StaticSolve(format!(
+                "the trigger ratio is {r} at load factor {:.6e}",
+                eq.lambda
+            )));
+        }
+        Ok((eq, r))
+    };
+    // The floor: at the load the last increment stopped at, the new tip may already be past
+    // the trigger. Unloaded, the floor state is zero; the frozen response at lambda = 1 gives
+    // the slope of the first prediction.
+    let (mut lo, mut r_lo, mut slope) = if lambda_from > 0.0 {
+        let (eq, r) = eval(sys.equilibrium(lambda_from, floor, None)?)?;
+        if r >= 1.0 {
+            return Ok(Reach::Triggered {
+                eq,
+                ratio: r,
+                evaluations,
+            });
+        }
+        (eq, r, r / lambda_from)
+    } else {
+        let (eq1, r1) = eval(sys.frozen(1.0, floor))?;
+        let mut zero = eq1.clone();
+        zero.lambda = 0.0;
+        zero.j *= 0.0;
+        zero.force *= 0.0;
+        (zero, 0.0, r1)
+    };
+    let mut hi: Option<(Secant, f64)> = None;
+    // Illinois: weights on the retained end's residual.
+    let (mut w_lo, mut w_hi, mut last_side) = (1.0, 1.0, 0i8);
+    loop {
+        let lambda = match &hi {
+            None => {
+                let pred = if slope > 0.0 {
+                    1.0 / slope
+                } else {
+                    f64::INFINITY
+                };
+                pred.min(lambda_max).max(lo.lambda * (1.0 + 1e-9))
+            }
+            Some((h, r_hi)) => {
+                let (f_lo, f_hi) = (w_lo * (r_lo - 1.0), w_hi * (r_hi - 1.0));
+                let c = lo.lambda + (0.0 - f_lo) * (h.lambda - lo.lambda) / (f_hi - f_lo);
+                // stay strictly inside the bracket
+                let span = h.lambda - lo.lambda;
+                c.clamp(lo.lambda + 1e-3 * span, h.lambda - 1e-3 * span)
+            }
+        };
+        let (eq, r) = eval(sys.equilibrium(lambda, &lo.history, Some(&lo.closed))?)?;
+        if r < 1.0 {
+            if hi.is_none() && lambda >= lambda_max {
+                return Ok(Reach::NotReached {
+                    eq,
+                    ratio: r,
+                    evaluations,
+                });
+            }
+            slope = r / lambda;
+            if last_side == -1 {
+                w_hi *= 0.5;
+            }
+            (last_side, w_lo) = (-1, 1.0);
+            (lo, r_lo) = (eq, r);
+        } else {
+            let narrow = hi
+                .as_ref()
+                .is_some_and(|(h, _)| h.lambda - lo.lambda <= 1e-9 * h.lambda);
+            if r <= 1.0 + TRIGGER_TOL || narrow {
+                return Ok(Reach::Triggered {
+                    eq,
+                    ratio: r,
+                    evaluations,
+                });
+            }
+            if last_side == 1 {
+                w_lo *= 0.5;
+            }
+            (last_side, w_hi) = (1, 1.0);
+            hi = Some((eq, r));
+        }
+        if let Some((h, _)) = &hi {
+            if h.lambda - lo.lambda <= 1e-9 * h.lambda {
+                let (eq, r) = hi.take().map_or((lo.clone(), r_lo), |x| x);
+                return Ok(Reach::Triggered {
+                    eq,
+                    ratio: r,
+                    evaluations,
+                });
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! A bar in tension across a cohesive interface (uniaxial stress, plane strain):
+    //!
+    //! ```text
+    //!   x = 0 fixed in x       interface at x = W/2          x = W: u_x = lambda U_ref
+    //!   |---------------------|:|---------------------|  ->
+    //!   sigma W / E' + delta(sigma) = u_x,  E' = E / (1 - nu^2)
+    //!   elastic: delta = sigma / K_0;  softening: sigma = sigma_max (delta_f - delta) / (delta_f - delta_0)
+    //!   unloading: delta = sigma / K_s(delta_max)
+    //! ```
+    //! Linear triangles represent the homogeneous stress exactly, so the secant equilibrium
+    //! must match the closed form to the iteration's tolerance.
+    use super::*;
+    use crate::case::CohesiveLaw;
+    use crate::mesh::structured::{rectangle, RectSpec};
+
+    const E: f64 = 1.0e9;
+    const NU: f64 = 0.3;
+    const W: f64 = 0.1;
+    const T: f64 = 0.01;
+
+    fn law() -> Bilinear {
+        // delta_f = 2 G_c / sigma_max = 2e-4 m; W / E' = 9.1e-11 m/Pa < (delta_f - delta_0) / sigma_max
+        Bilinear::new(&CohesiveLaw {
+            strength: 1.0e6,
+            fracture_energy: 100.0,
+            elastic_fraction: 0.01,
+            shear_weight: 1.0,
+            contact_factor: 10.0,
+        })
+    }
+
+    /// The bar's mesh and the static problem at lambda = 1 (u_x = u_ref on the right).
+    fn bar(u_ref: f64) -> (Mesh, f64, f64) {
+        let mut spec = RectSpec::new(W, 0.02, 6, 3);
+        spec.interfaces = vec![3];
+        let mesh = rectangle(&spec);
+        let lam = E * NU / ((1.0 + NU) * (1.0 - 2.0 * NU));
+        let mu = E / (2.0 * (1.0 + NU));
+        let _ = u_ref;
+        (mesh, lam, mu)
+    }
+
+    fn problem<'a>(mesh: &'a Mesh, lam: f64, mu: f64, u_ref: f64) -> StaticProblem<'a> {
+        let mut prob = StaticProblem::new(mesh, lam, mu, T);
+        for &v in &mesh.group("left").expect("left").nodes {
+            prob.fix(v as usize, 0, 0.0);
+        }
+        let corner = mesh.group("left").expect("left").nodes[0] as usize;
+        prob.fix(corner, 1, 0.0);
+        for &v in &mesh.group("right").expect("right").nodes {
+            prob.fix(v as usize, 0, u_ref);
+        }
+        // the right block is held by the springs only: pin its bottom corner in y too (u_y
+        // = 0 on y = 0 in the homogeneous solution)
+        let right = mesh.group("right").expect("right").nodes[0] as usize;
+        prob.fix(right, 1, 0.0);
+        prob
+    }
+
+    /// Opening of the interface (mean normal jump) and its traction from the springs.
+    fn opening(sys: &CrackSystem, eq: &Secant) -> f64 {
+        let n = sys.node_pairs.len();
+        (0..n).map(|q| eq.j[2 * q]).sum::<f64>() / n as f64
+    }
+
+    /// sigma of the closed form at end displacement u, given delta_max before (monotonic if 0).
+    fn sigma_closed(u: f64) -> f64 {
+        let l = law();
+        let ep = E / (1.0 - NU * NU);
+        let elastic = u / (W / ep + 1.0 / l.k0);
+        if elastic <= l.sigma_max {
+            elastic
+        } else {
+            (l.delta_f - u).max(0.0) / ((l.delta_f - l.delta_0) / l.sigma_max - W / ep)
+        }
+    }
+
+    #[test]
+    fn bar_across_a_cohesive_interface_follows_the_bilinear_law_and_unloads_secant() {
+        let l = law();
+        let u_ref = 1e-4;
+        let (mesh, lam, mu) = bar(u_ref);
+        let prob = problem(&mesh, lam, mu, u_ref);
+        let hist = vec![[0.0; 2]; mesh.pairs.len()];
+        let sys = CrackSystem::new(&prob, l, &hist, vec![]).expect("system");
+        assert_eq!(sys.n_springs(), 2 * 3);
+        let ep = E / (1.0 - NU * NU);
+        let mut floor = hist.clone();
+        let mut worst: f64 = 0.0;
+        let mut peak_seen = false;
+        // Load through the peak and well into the softening, stepping the floor.
+        for k in 1..=30 {
+            let lambda = 0.05 * k as f64;
+            let eq = sys.equilibrium(lambda, &floor, None).expect("converged");
+            let delta = opening(&sys, &eq);
+            let u = lambda * u_ref;
+            // stress in the bar from the end displacement and the opening
+            let sigma = ep * (u - delta) / W;
+            let want = sigma_closed(u);
+            worst = worst.max((sigma - want).abs() / l.sigma_max);
+            peak_seen |= want < 0.9 * l.sigma_max && delta > l.delta_0;
+            floor = eq.history;
+        }
+        assert!(peak_seen, "the loading must reach the softening branch");
+        assert!(worst < 1e-4, "worst stress error {worst:.3e} sigma_max");
+        // Unload to half the last end displacement: linear to the origin on the secant.
+        let dmax = floor.iter().flat_map(|h| *h).fold(0.0, f64::max);
+        let ks = l.secant(dmax);
+        let u = 0.75 * u_ref;
+        let eq = sys.equilibrium(0.75, &floor, None).expect("unload");
+        let delta = opening(&sys, &eq);
+        let want = u / (W / ep + 1.0 / ks);
+        let sigma = ep * (u - delta) / W;
+        assert!(
+            (sigma - want).abs() < 1e-4 * l.sigma_max,
+            "{sigma} vs {want}"
+        );
+        assert_eq!(eq.history, floor, "unloading must not grow the history");
+        // The dissipated energy is G_c times the damaged fraction, w D(delta_max) summed.
+        let d = dissipated(&mesh, &l, T, &floor);
+        let area = 0.02 * T;
+        assert!(
+            (d - area * l.dissipated(dmax)).abs() < 1e-9 * area * l.g_c,
+            "{d}"
+        );
+        // The full displacement agrees with the condensed jumps.
+        let u_full = sys.displacement(&eq).expect("u");
+        let [m, p] = sys.node_pairs[0];
+        assert!((u_full[2 * p] - u_full[2 * m] - eq.j[0]).abs() < 1e-12);
+        assert!((u_full[2 * mesh.group("right").expect("r").nodes[0] as usize] - u).abs() < 1e-15);
+    }
+
+    #[test]
+    fn load_search_finds_the_load_where_the_opening_reaches_a_target() {
+        // Trigger ratio = interface opening / target, target on the softening branch: the
+        // closed form gives the end displacement u = sigma(delta) W / E' + delta.
+        let l = law();
+        let u_ref = 1e-3;
+        let (mesh, lam, mu) = bar(u_ref);
+        let prob = problem(&mesh, lam, mu, u_ref);
+        let hist = vec![[0.0; 2]; mesh.pairs.len()];
+        let watch: Vec<usize> = Vec::new();
+        let sys = CrackSystem::new(&prob, l, &hist, watch).expect("system");
+        let ep = E / (1.0 - NU * NU);
+        let target = 0.3 * l.delta_f;
+        let sigma = l.envelope(target);
+        let u_want = sigma * W / ep + target;
+        let r = reach_trigger(&sys, 0.0, 1.0, &hist, |eq| Ok(opening(&sys, eq) / target))
+            .expect("search");
+        let Reach::Triggered {
+            eq,
+            ratio,
+            evaluations,
+        } = r
+        else {
+            panic!("not reached: {r:?}");
+        };
+        assert!((1.0..=1.0 + TRIGGER_TOL).contains(&ratio), "{ratio}");
+        let u = eq.lambda * u_ref;
+        assert!(
+            (u - u_want).abs() < 2.0 * TRIGGER_TOL * u_want,
+            "{u} vs {u_want}"
+        );
+        assert!(evaluations < 20, "{evaluations} evaluations");
+        // Beyond the programme: not reached, at lambda_max.
+        let far = reach_trigger(&sys, 0.0, 0.1, &hist, |eq| Ok(opening(&sys, eq) / target))
+            .expect("search");
+        assert!(
+            matches!(far, Reach::NotReached { ref eq, .. } if eq.lambda == 0.1),
+            "{far:?}"
+        );
+    }
+}
