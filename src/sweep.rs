@@ -19,7 +19,7 @@
 //!   out in metres, so refining the mesh does not move them;
 //! - `load_time`: multiples of the case's loading time (velocities / f, ramp times, end time
 //!   and output interval x f);
-//! - `method`: `explicit` or `quasi_static`;
+//! - `method`: `explicit`, `quasi_static` or `quasi_static_cohesive`;
 //! - `criterion`: `mean`, `sigma_norm`, `sed`;
 //! - `trigger`: multiples of the case's trigger stress (stress trigger only);
 //! - `safety_factor`: the explicit time-step safety factor, absolute;
@@ -75,7 +75,7 @@ pub struct GridFile {
     /// Loading time, multiples of the case's \[-\].
     #[serde(default)]
     pub load_time: Vec<f64>,
-    /// `explicit` / `quasi_static`.
+    /// `explicit` / `quasi_static` / `quasi_static_cohesive`.
     #[serde(default)]
     pub method: Vec<String>,
     /// `mean` / `sigma_norm` / `sed`.
@@ -149,7 +149,11 @@ pub fn preset(name: &str) -> Result<GridFile> {
             increment: vec![1.0, 2.0, 4.0, 8.0],
             rings: vec![1, 3],
             load_time: vec![0.5, 1.0, 2.0],
-            method: vec!["explicit".into(), "quasi_static".into()],
+            method: vec![
+                "explicit".into(),
+                "quasi_static".into(),
+                "quasi_static_cohesive".into(),
+            ],
             ..g
         },
         "convergence" => GridFile {
@@ -986,10 +990,26 @@ fn relative(a: Option<f64>, b: Option<f64>) -> Option<f64> {
 /// candidate for the defaults even when its path happens to be close (the beam loaded 2x
 /// faster: 0.92 mm off, K/U 10%).
 pub fn knee(sw: &Sweep) -> Option<usize> {
+    knee_among(sw, |_| true)
+}
+
+/// The method of a run (`explicit` where the grid leaves the case's).
+fn method_of(r: &RunResult) -> String {
+    r.point.method.clone().unwrap_or_else(|| "explicit".into())
+}
+
+/// [`knee`] among the runs of one method: the settings' knee when the method is the user's
+/// modelling choice (the grid's static methods drop the inertia and, on a neo-Hookean case,
+/// the finite strain).
+pub fn knee_of_method(sw: &Sweep, method: &str) -> Option<usize> {
+    knee_among(sw, |r| method_of(r) == method)
+}
+
+fn knee_among(sw: &Sweep, keep: impl Fn(&RunResult) -> bool) -> Option<usize> {
     cheapest_within(
         sw.runs.iter().map(|r| {
             (
-                r.status == "finished" && r.warnings.is_empty(),
+                keep(r) && r.status == "finished" && r.warnings.is_empty(),
                 r.wall_s,
                 // f64::max would drop a NaN: either error not comparable, the run is not
                 if r.mean_error.is_nan() || r.hausdorff_error.is_nan() {
@@ -1433,6 +1453,16 @@ pub fn sweep_command(
         None => println!(
             "knee: no finished run without warnings is within 1% of L of the reference"
         ),
+    }
+    let default_method = method_of(&sw.runs[0]);
+    if knee(&sw).is_some_and(|k| method_of(&sw.runs[k]) != default_method) {
+        match knee_of_method(&sw, &default_method) {
+            Some(k) => println!(
+                "knee among the {default_method} runs (the default's method): {} at {:.2} s",
+                sw.runs[k].id, sw.runs[k].wall_s
+            ),
+            None => println!("knee among the {default_method} runs: none within 1% of L"),
+        }
     }
     println!("wrote {}/sweep.csv, speed_accuracy.svg, convergence.svg, paths.svg, paths_zoom.svg, study.svg", out.display());
     Ok(())
