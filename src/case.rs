@@ -1201,6 +1201,31 @@ mod tests {
     }
 
     #[test]
+    fn every_method_parses_by_its_name_and_an_unknown_one_is_named() {
+        for m in [
+            Method::Explicit,
+            Method::QuasiStatic,
+            Method::QuasiStaticCohesive,
+        ] {
+            let text = MINIMAL.replace(
+                "\"mesh\":",
+                &format!("\"solver\": {{\"method\": \"{}\"}}, \"mesh\":", m.name()),
+            );
+            assert_eq!(parse(&text).unwrap().solver.method, m);
+            assert_eq!(m.is_static(), m != Method::Explicit);
+        }
+        let text = MINIMAL.replace(
+            "\"mesh\":",
+            "\"solver\": {\"method\": \"static\"}, \"mesh\":",
+        );
+        let e = parse(&text).unwrap_err().to_string();
+        assert!(
+            e.contains("static") && e.contains("quasi_static_cohesive"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn mesh_smoothing_defaults_by_method_and_is_bounded() {
         let c = parse(MINIMAL).unwrap();
         assert_eq!(c.mesh.smoothing_for(Method::Explicit), 1);

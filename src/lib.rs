@@ -24,6 +24,8 @@
 //! - [`statics`]: the static linear elastic solve (sparse Cholesky), cohesive springs;
 //! - [`finite_statics`]: the static neo-Hookean equilibrium (Newton-Raphson);
 //! - [`quasistatic`]: the static field scaled to the trigger (quasi-static mode, static start);
+//! - [`secant`]: static equilibrium with cohesive secant springs and the load search to the
+//!   trigger (quasi-static cohesive mode);
 //! - [`compare`]: path comparison;
 //! - [`sweep`]: a case over a grid of speed/accuracy settings, with charts;
 //! - [`bench`]: the benchmark commands.

@@ -417,9 +417,10 @@ pub fn dissipated(mesh: &Mesh, law: &Bilinear, thickness: f64, h: &[[f64; 2]]) -
 /// How a load search ended.
 #[derive(Debug, Clone)]
 pub enum Reach {
-    /// The trigger ratio reached 1 at this equilibrium (ratio in \[1, 1 + TRIGGER_TOL\]
-    /// unless the damage jumped across the trigger between two load factors closer than
-    /// 1e-9 apart).
+    /// The trigger ratio reached 1 at this equilibrium: within \[1, 1 + TRIGGER_TOL\] at a
+    /// searched load; any ratio >= 1 at `lambda_from` itself (the tip was past the trigger
+    /// at the load it stopped at), or where the ratio jumps across 1 between load factors
+    /// 1e-9 apart (damage running away).
     Triggered {
         eq: Secant,
         ratio: f64,
@@ -582,17 +583,17 @@ mod tests {
         })
     }
 
-    /// The bar's mesh and the static problem at lambda = 1 (u_x = u_ref on the right).
-    fn bar(u_ref: f64) -> (Mesh, f64, f64) {
+    /// The bar's mesh (6 x 3 cells, the interface at mid-length) and its Lame constants.
+    fn bar() -> (Mesh, f64, f64) {
         let mut spec = RectSpec::new(W, 0.02, 6, 3);
         spec.interfaces = vec![3];
         let mesh = rectangle(&spec);
         let lam = E * NU / ((1.0 + NU) * (1.0 - 2.0 * NU));
         let mu = E / (2.0 * (1.0 + NU));
-        let _ = u_ref;
         (mesh, lam, mu)
     }
 
+    /// The static problem at lambda = 1: u_x = 0 on the left, u_ref on the right.
     fn problem<'a>(mesh: &'a Mesh, lam: f64, mu: f64, u_ref: f64) -> StaticProblem<'a> {
         let mut prob = StaticProblem::new(mesh, lam, mu, T);
         for &v in &mesh.group("left").expect("left").nodes {
@@ -610,13 +611,13 @@ mod tests {
         prob
     }
 
-    /// Opening of the interface (mean normal jump) and its traction from the springs.
+    /// Opening of the interface: the mean normal (x) jump \[m\].
     fn opening(sys: &CrackSystem, eq: &Secant) -> f64 {
         let n = sys.node_pairs.len();
         (0..n).map(|q| eq.j[2 * q]).sum::<f64>() / n as f64
     }
 
-    /// sigma of the closed form at end displacement u, given delta_max before (monotonic if 0).
+    /// sigma of the closed form at end displacement u on monotonic loading \[Pa\].
     fn sigma_closed(u: f64) -> f64 {
         let l = law();
         let ep = E / (1.0 - NU * NU);
@@ -632,7 +633,7 @@ mod tests {
     fn bar_across_a_cohesive_interface_follows_the_bilinear_law_and_unloads_secant() {
         let l = law();
         let u_ref = 1e-4;
-        let (mesh, lam, mu) = bar(u_ref);
+        let (mesh, lam, mu) = bar();
         let prob = problem(&mesh, lam, mu, u_ref);
         let hist = vec![[0.0; 2]; mesh.pairs.len()];
         let sys = CrackSystem::new(&prob, l, &hist, vec![]).expect("system");
@@ -689,7 +690,7 @@ mod tests {
         // closed form gives the end displacement u = sigma(delta) W / E' + delta.
         let l = law();
         let u_ref = 1e-3;
-        let (mesh, lam, mu) = bar(u_ref);
+        let (mesh, lam, mu) = bar();
         let prob = problem(&mesh, lam, mu, u_ref);
         let hist = vec![[0.0; 2]; mesh.pairs.len()];
         let watch: Vec<usize> = Vec::new();
