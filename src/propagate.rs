@@ -228,8 +228,10 @@ pub struct RunSummary {
 pub struct SecantStats {
     /// Load factors evaluated by the load searches.
     pub load_factors: usize,
-    /// Secant iterations of the accepted equilibria (one per increment).
+    /// Newton (or secant) iterations of the accepted equilibria (one per increment).
     pub iterations: usize,
+    /// Accepted equilibria that the secant iteration solved (Newton did not settle).
+    pub fallbacks: usize,
     /// Most springs (cohesive node pairs) on one mesh.
     pub springs_max: usize,
 }
@@ -837,6 +839,7 @@ impl Run<'_> {
         let stats = self.summary.secant.get_or_insert_with(SecantStats::default);
         stats.load_factors += evaluations;
         stats.iterations += eq.iterations;
+        stats.fallbacks += usize::from(eq.fallback);
         stats.springs_max = stats.springs_max.max(sys.n_springs());
         self.load_factor = Some(eq.lambda);
         let t = if matches!(end, SolveEnd::EndOfLoad) {

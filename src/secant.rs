@@ -32,12 +32,30 @@
 //! proportional (one ramp time, displacements only, [`crate::quasistatic`]): the
 //! prescribed values and r scale with lambda = g(t) / g(t_ref).
 //!
-//! # Secant iteration (damage)
-//! At lambda, from the history H_0 of the last equilibrium below it (damage never heals):
-//! solve with K_s(H), set H <- max(H, delta(j)) and the contact state from the sign of the
-//! normal jump, repeat until no secant stiffness changes by more than [`SECANT_TOL`] K_0
-//! and no contact state flips. The secant stiffnesses only fall, so the iteration is
-//! monotone and bounded; a node pair opened past delta_f carries nothing (failed).
+//! # Equilibrium at one load (damage)
+//! At lambda, from the history H_0 of the last equilibrium below it (damage never heals),
+//! the springs' forces are f(j) = K_s(max(H_0, delta(j))) j (the contact penalty on a
+//! closed normal jump), and equilibrium is R(j) = j + G f(j) - lambda j_0 = 0.
+//! - Newton-Raphson first, from the frozen response (K_s(H_0)), with the consistent
+//!   tangent of the bilinear law on loading, in the local frame (n, t) with
+//!   a = (<delta_n>, beta^2 delta_t):
+//!
+//!   ```text
+//!     dT/d(delta_n, delta_t) = diag(k_n, beta^2 K_s) + K_s'(delta) / delta  a a^T,
+//!     K_s'(delta) = -sigma_max delta_f / ((delta_f - delta_0) delta^2)   (softening; 0 else)
+//!   ```
+//!
+//!   and the step halved while |R| does not fall; converged when no component of R
+//!   exceeds [`NEWTON_TOL`] of lambda |j_0|.
+//! - If Newton does not settle (a kink of the law or a contact switch), the secant
+//!   iteration decides: solve with K_s(H), set H <- max(H, delta(j)) and the contact state
+//!   from the sign of the normal jump, repeat until no secant stiffness changes by more
+//!   than [`SECANT_TOL`] K_0 and no contact state flips. The secant stiffnesses only fall,
+//!   so it is monotone and bounded, but near the peak it converges slowly: on a bar whose
+//!   elastic compliance is half the softening's it contracts by 0.99 per iteration at the
+//!   peak (hence Newton first).
+//!
+//! A node pair opened past delta_f carries nothing (failed).
 //!
 //! # Load search (trigger)
 //! With the damage frozen the problem is linear, so the trigger ratio r = max over tips of
@@ -58,8 +76,15 @@ use crate::statics::{Factored, StaticProblem};
 /// \[-\].
 pub const SECANT_TOL: f64 = 1e-6;
 
-/// Secant iterations allowed per load factor.
-pub const MAX_SECANT_ITERATIONS: usize = 400;
+/// Secant iterations allowed per load factor (the fallback when Newton does not settle).
+pub const MAX_SECANT_ITERATIONS: usize = 5000;
+
+/// Newton iterations allowed per load factor.
+pub const MAX_NEWTON_ITERATIONS: usize = 30;
+
+/// Newton converges when no jump residual exceeds this fraction of the largest jump of
+/// the free-face response lambda j_0 \[-\].
+pub const NEWTON_TOL: f64 = 1e-10;
 
 /// The trigger state is accepted when the trigger ratio is in \[1, 1 + TRIGGER_TOL\] \[-\].
 pub const TRIGGER_TOL: f64 = 1e-3;
@@ -99,6 +124,16 @@ pub struct CrackSystem {
     node_pairs: Vec<[usize; 2]>,
 }
 
+/// Forces, tangent and state of the springs at given jumps.
+struct SpringState {
+    /// Per node pair \[N\].
+    force: DVector<f64>,
+    /// 2 x 2 tangent per node pair \[N/m\].
+    tangent: Vec<[[f64; 2]; 2]>,
+    history: Vec<[f64; 2]>,
+    closed: Vec<bool>,
+}
+
 /// A converged secant equilibrium at one load factor.
 #[derive(Debug, Clone)]
 pub struct Secant {
@@ -112,8 +147,10 @@ pub struct Secant {
     closed: Vec<bool>,
     /// K_s j, 2 per node pair \[N\].
     force: DVector<f64>,
-    /// Secant iterations it took.
+    /// Newton (or, when it did not settle, secant) iterations it took.
     pub iterations: usize,
+    /// Solved by the secant iteration (Newton did not settle).
+    pub fallback: bool,
 }
 
 impl CrackSystem {
@@ -247,6 +284,115 @@ impl CrackSystem {
         floor: &[[f64; 2]],
         closed: Option<&[bool]>,
     ) -> Result<Secant> {
+        let start = self.frozen(lambda, floor);
+        if start.j.iter().all(|v| v.is_finite()) {
+            if let Some(eq) = self.newton(lambda, floor, start.j) {
+                return Ok(eq);
+            }
+        }
+        self.secant_iteration(lambda, floor, closed)
+    }
+
+    /// Newton-Raphson on the condensed equilibrium R(j) = j + G f(j) - lambda j_0 = 0, with
+    /// f the spring forces at the history max(floor, delta(j)) and the consistent tangent
+    /// of the bilinear law (module doc), from `j` (the frozen response), halving the step
+    /// while the residual does not fall. `None` if it does not converge in
+    /// [`MAX_NEWTON_ITERATIONS`] (a kink of the law or a contact switch it cannot settle):
+    /// then the monotone secant iteration decides.
+    fn newton(&self, lambda: f64, floor: &[[f64; 2]], mut j: DVector<f64>) -> Option<Secant> {
+        let rhs = &self.j0 * lambda;
+        let scale = rhs.amax().max(1e-300);
+        let residual = |j: &DVector<f64>, f: &DVector<f64>| j + &self.g * f - &rhs;
+        let mut st = self.spring_state(&j, floor);
+        let mut r = residual(&j, &st.force);
+        for it in 1..=MAX_NEWTON_ITERATIONS {
+            if r.amax() <= NEWTON_TOL * scale {
+                return Some(Secant {
+                    lambda,
+                    j,
+                    history: st.history,
+                    closed: st.closed,
+                    force: st.force,
+                    iterations: it,
+                    fallback: false,
+                });
+            }
+            let dj = self.solve_jumps(&st.tangent, &(-&r))?;
+            let r0 = r.norm();
+            let mut step = 1.0;
+            loop {
+                let jt = &j + &dj * step;
+                let stt = self.spring_state(&jt, floor);
+                let rt = residual(&jt, &stt.force);
+                if rt.norm() < r0 || step < 1.0 / 64.0 {
+                    (j, st, r) = (jt, stt, rt);
+                    break;
+                }
+                step *= 0.5;
+            }
+        }
+        None
+    }
+
+    /// Spring forces, tangent and state at the jumps `j` from the history `floor`.
+    fn spring_state(&self, j: &DVector<f64>, floor: &[[f64; 2]]) -> SpringState {
+        let law = &self.law;
+        let n = self.node_pairs.len();
+        let mut st = SpringState {
+            force: DVector::zeros(2 * n),
+            tangent: vec![[[0.0; 2]; 2]; n],
+            history: floor.to_vec(),
+            closed: vec![false; self.slots.len()],
+        };
+        for (s, slot) in self.slots.iter().enumerate() {
+            let d = [j[2 * slot.q], j[2 * slot.q + 1]];
+            let dn = d[0] * slot.n[0] + d[1] * slot.n[1];
+            let dt = d[0] * slot.t[0] + d[1] * slot.t[1];
+            let delta = law.effective(dn, dt);
+            let h0 = floor[slot.pair][slot.end];
+            let h = h0.max(delta);
+            st.history[slot.pair][slot.end] = h;
+            let closed = dn < 0.0;
+            st.closed[s] = closed;
+            let k_s = law.secant(h);
+            let k_n = if closed { law.k_contact } else { k_s };
+            let traction = [k_n * dn, law.beta2 * k_s * dt];
+            // d T / d (dn, dt): the secant, plus on loading the change of K_s with delta
+            let mut k_loc = [[k_n, 0.0], [0.0, law.beta2 * k_s]];
+            if delta > h0 && delta > law.delta_0 && delta < law.delta_f {
+                let dks =
+                    -law.sigma_max * law.delta_f / ((law.delta_f - law.delta_0) * delta * delta);
+                let a = [dn.max(0.0), law.beta2 * dt];
+                for r in 0..2 {
+                    for c in 0..2 {
+                        k_loc[r][c] += dks / delta * a[r] * a[c];
+                    }
+                }
+            }
+            let e = [slot.n, slot.t];
+            let b = &mut st.tangent[slot.q];
+            for r in 0..2 {
+                st.force[2 * slot.q + r] +=
+                    slot.w * (traction[0] * e[0][r] + traction[1] * e[1][r]);
+                for c in 0..2 {
+                    for (x, ex) in e.iter().enumerate() {
+                        for (y, ey) in e.iter().enumerate() {
+                            b[r][c] += slot.w * k_loc[x][y] * ex[r] * ey[c];
+                        }
+                    }
+                }
+            }
+        }
+        st
+    }
+
+    /// The monotone secant iteration (module doc).
+    fn secant_iteration(
+        &self,
+        lambda: f64,
+        floor: &[[f64; 2]],
+        closed: Option<&[bool]>,
+    ) -> Result<Secant> {
         let law = &self.law;
         let mut history = floor.to_vec();
         let mut closed = closed
@@ -288,6 +434,7 @@ impl CrackSystem {
                     closed,
                     force,
                     iterations: it,
+                    fallback: true,
                 });
             }
         }
@@ -315,6 +462,7 @@ impl CrackSystem {
             closed,
             force,
             iterations: 1,
+            fallback: false,
         }
     }
 
@@ -642,9 +790,13 @@ mod tests {
         let mut floor = hist.clone();
         let mut worst: f64 = 0.0;
         let mut peak_seen = false;
+        let area = 0.02 * T;
+        // W_ext = integral of F du (trapezoids; the peak lies inside one step)
+        let (mut work, mut f_prev, mut u_prev) = (0.0, 0.0, 0.0);
+        let (mut sigma_end, mut delta_end) = (0.0, 0.0);
         // Load through the peak and well into the softening, stepping the floor.
-        for k in 1..=30 {
-            let lambda = 0.05 * k as f64;
+        for k in 1..=300 {
+            let lambda = 0.005 * k as f64;
             let eq = sys.equilibrium(lambda, &floor, None).expect("converged");
             let delta = opening(&sys, &eq);
             let u = lambda * u_ref;
@@ -654,9 +806,36 @@ mod tests {
             worst = worst.max((sigma - want).abs() / l.sigma_max);
             peak_seen |= want < 0.9 * l.sigma_max && delta > l.delta_0;
             floor = eq.history;
+            let f = sigma * area;
+            work += 0.5 * (f + f_prev) * (u - u_prev);
+            (f_prev, u_prev, sigma_end, delta_end) = (f, u, sigma, delta);
         }
         assert!(peak_seen, "the loading must reach the softening branch");
+        // Newton and the monotone secant iteration agree in one jump into the softening.
+        let newton = sys.equilibrium(1.2, &hist, None).expect("newton");
+        let secant = sys.secant_iteration(1.2, &hist, None).expect("secant");
+        assert!(!newton.fallback && secant.fallback);
+        assert!(
+            newton.iterations < secant.iterations,
+            "{} {}",
+            newton.iterations,
+            secant.iterations
+        );
+        let (a, b) = (opening(&sys, &newton), opening(&sys, &secant));
+        assert!(
+            (a - b).abs() < 1e-4 * a,
+            "newton {a:.6e} m, secant {b:.6e} m"
+        );
         assert!(worst < 1e-4, "worst stress error {worst:.3e} sigma_max");
+        // Energy balance of the static path: W_ext = strain + stored cohesive + dissipated.
+        let dmax = floor.iter().flat_map(|h| *h).fold(0.0, f64::max);
+        let strain = 0.5 * sigma_end * sigma_end / ep * W * area;
+        let stored = 0.5 * l.secant(dmax) * delta_end * delta_end * area;
+        let held = strain + stored + dissipated(&mesh, &l, T, &floor);
+        assert!(
+            (work - held).abs() < 1e-3 * work,
+            "W_ext {work:.6e} J against {held:.6e} J"
+        );
         // Unload to half the last end displacement: linear to the origin on the secant.
         let dmax = floor.iter().flat_map(|h| *h).fold(0.0, f64::max);
         let ks = l.secant(dmax);
@@ -672,7 +851,6 @@ mod tests {
         assert_eq!(eq.history, floor, "unloading must not grow the history");
         // The dissipated energy is G_c times the damaged fraction, w D(delta_max) summed.
         let d = dissipated(&mesh, &l, T, &floor);
-        let area = 0.02 * T;
         assert!(
             (d - area * l.dissipated(dmax)).abs() < 1e-9 * area * l.g_c,
             "{d}"
