@@ -137,7 +137,7 @@ fn beam_mixed_mode_grows_from_the_notch_towards_the_load_point_quasi_statically(
 
 #[test]
 fn beam_mixed_mode_with_cohesive_springs_follows_the_explicit_path_and_peak_load() {
-    // Measured: 0.20 mm Hausdorff, peak 7.69 kN against 7.58 kN (+1.5%). The LEFM mode, on
+    // Measured: 0.26 mm Hausdorff, peak 7.69 kN against 7.58 kN (+1.5%). The LEFM mode, on
     // the same mesh settings, is 23 mm off and carries 2.92 kN: the beam's cohesive zone
     // (E G_c / sigma_max^2 = 0.27 m) is longer than the beam, and the springs carry the load.
     let (s, pts) = run_static("beam_mixed_mode", Method::QuasiStaticCohesive);
