@@ -783,8 +783,13 @@ impl Run<'_> {
             .collect();
         watch.sort_unstable();
         watch.dedup();
+        let increment = self.summary.increments;
+        let context = move |e: Error| Error::Propagation {
+            increment,
+            message: format!("the static equilibrium with cohesive springs: {e}"),
+        };
         let prob = crate::statics::StaticProblem::from_case(mesh, &self.solve_case, end_time)?;
-        let sys = crate::secant::CrackSystem::new(&prob, law, &floor, watch)?;
+        let sys = crate::secant::CrackSystem::new(&prob, law, &floor, watch).map_err(context)?;
         let (lambda, mu) = (case.material.lambda(), case.material.mu());
         let mut u_buf = vec![0.0; 2 * mesh.n_nodes()];
         // (tip, trigger value, value / limit) of every growing tip at an equilibrium.
@@ -815,10 +820,7 @@ impl Run<'_> {
                 .map(|r| r.2)
                 .fold(f64::NEG_INFINITY, f64::max))
         })
-        .map_err(|e| Error::Propagation {
-            increment: self.summary.increments,
-            message: format!("the static equilibrium with cohesive springs: {e}"),
-        })?;
+        .map_err(context)?;
         let (eq, evaluations, end) = match reach {
             crate::secant::Reach::Triggered {
                 eq, evaluations, ..
@@ -847,7 +849,7 @@ impl Run<'_> {
         } else {
             crate::case::ramp_time_at(eq.lambda * g_ref, ramp_time)
         };
-        let u = sys.displacement(&eq)?;
+        let u = sys.displacement(&eq).map_err(context)?;
         let dissipated = crate::secant::dissipated(mesh, &law, case.thickness, &eq.history);
         quasistatic::set_static_state(
             solver,
