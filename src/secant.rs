@@ -51,9 +51,10 @@
 //!   iteration decides: solve with K_s(H), set H <- max(H, delta(j)) and the contact state
 //!   from the sign of the normal jump, repeat until no secant stiffness changes by more
 //!   than [`SECANT_TOL`] K_0 and no contact state flips. The secant stiffnesses only fall,
-//!   so it is monotone and bounded, but near the peak it converges slowly: on a bar whose
-//!   elastic compliance is half the softening's it contracts by 0.99 per iteration at the
-//!   peak (hence Newton first).
+//!   so it is monotone and bounded, but near the peak it converges slowly: on a spring
+//!   behind a body of compliance c its fixed-point map has the slope
+//!   (c K_s + c k_soft) / (1 + c K_s), k_soft = sigma_max / (delta_f - delta_0), which tends
+//!   to 1 as K_s -> K_0 (0.988 for the test's bar; hence Newton first).
 //!
 //! A node pair opened past delta_f carries nothing (failed).
 //!
