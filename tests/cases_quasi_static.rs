@@ -100,21 +100,29 @@ fn run_static(name: &str, method: Method) -> (RunSummary, Vec<[f64; 2]>) {
     (s, pts)
 }
 
-/// Hausdorff distance of `pts` to the case's stored explicit reference path \[m\], and the
-/// reference's peak load on its equilibrium states \[N\].
-fn against_reference(name: &str, pts: &[[f64; 2]]) -> (f64, f64) {
+/// Assert that `pts` lie within 1% of the specimen size `l` \[m\] (Hausdorff) of the case's
+/// stored explicit reference path; returns the reference's peak load on its equilibrium
+/// states \[N\].
+fn assert_follows_reference(name: &str, pts: &[[f64; 2]], l: f64) -> f64 {
     let file = case_dir(name).join("reference_path.json");
     let reference = read_path_file(&file).unwrap().remove(0);
     let d = tearpath::compare::hausdorff(&reference, pts);
+    eprintln!(
+        "{name} with cohesive springs: Hausdorff {:.4} mm to the explicit reference",
+        1e3 * d
+    );
+    assert!(
+        d <= 0.01 * l,
+        "{name}: Hausdorff {d:.3e} m, more than 1% of {l:.3e} m"
+    );
     let text = std::fs::read_to_string(&file).unwrap();
     let path: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let peak = path["increments"]
+    path["increments"]
         .as_array()
         .unwrap()
         .iter()
         .filter_map(|r| r["static_load_force"].as_f64())
-        .fold(0.0, |m: f64, f| m.max(f.abs()));
-    (d, peak)
+        .fold(0.0, |m: f64, f| m.max(f.abs()))
 }
 
 #[test]
@@ -141,16 +149,7 @@ fn beam_mixed_mode_with_cohesive_springs_follows_the_explicit_path_and_peak_load
     // the same mesh settings, is 23 mm off and carries 2.92 kN: the beam's cohesive zone
     // (E G_c / sigma_max^2 = 0.27 m) is longer than the beam, and the springs carry the load.
     let (s, pts) = run_static("beam_mixed_mode", Method::QuasiStaticCohesive);
-    let (hausdorff, peak) = against_reference("beam_mixed_mode", &pts);
-    eprintln!(
-        "beam cohesive springs: Hausdorff {:.3} mm to the explicit reference; peak {:.4e} N against {peak:.4e} N",
-        1e3 * hausdorff,
-        s.peak_load_n
-    );
-    assert!(
-        hausdorff <= 0.01 * 0.1,
-        "Hausdorff {hausdorff:.3e} m, 1% of 100 mm"
-    );
+    let peak = assert_follows_reference("beam_mixed_mode", &pts, 0.1);
     assert!(peak > 0.0, "the reference stores its equilibrium loads");
     assert!(
         (s.peak_load_n - peak).abs() <= 0.05 * peak,
@@ -170,15 +169,7 @@ fn gelatin_tension_with_cohesive_springs_follows_the_explicit_tear() {
     // run is neo-Hookean, this one small-strain (warned), and at 30% stretch the linear body
     // is the stiffer (peak 0.130 N against 0.094 N).
     let (s, pts) = run_static("gelatin_tension", Method::QuasiStaticCohesive);
-    let (hausdorff, _) = against_reference("gelatin_tension", &pts);
-    eprintln!(
-        "gelatin cohesive springs: Hausdorff {:.4} mm to the explicit reference",
-        1e3 * hausdorff
-    );
-    assert!(
-        hausdorff <= 0.01 * 8e-3,
-        "Hausdorff {hausdorff:.3e} m, 1% of 8 mm"
-    );
+    assert_follows_reference("gelatin_tension", &pts, 8e-3);
     assert!(s.reason.contains("cut"), "{}", s.reason);
     assert!(
         s.warnings.iter().any(|n| n.contains("small-strain moduli")),
