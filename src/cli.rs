@@ -36,7 +36,8 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
         /// Override the case's `solver.method`: `explicit` (cohesive dynamics to each
-        /// trigger) or `quasi-static` (one static LEFM solve per increment).
+        /// trigger), `quasi-static` (one static LEFM solve per increment) or
+        /// `quasi-static-cohesive` (static, the cohesive elements as secant springs).
         #[arg(long, value_enum)]
         method: Option<MethodArg>,
     },
