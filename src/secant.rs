@@ -119,8 +119,8 @@ pub struct CrackSystem {
     /// Watched dofs, and Z restricted to them (rows in that order) \[m/N\].
     watch: Vec<usize>,
     z_watch: DMatrix<f64>,
-    /// u_0 at lambda = 1, every dof \[m\].
-    u0: Vec<f64>,
+    /// u_0 at lambda = 1 on the watched dofs \[m\].
+    u0_watch: Vec<f64>,
     /// Node pairs (m, p) by index q.
     node_pairs: Vec<[usize; 2]>,
 }
@@ -259,6 +259,7 @@ impl CrackSystem {
                     .into(),
             ));
         }
+        let u0_watch = watch.iter().map(|&d| u0[d]).collect();
         Ok(CrackSystem {
             factored,
             law,
@@ -267,7 +268,7 @@ impl CrackSystem {
             j0,
             watch,
             z_watch,
-            u0,
+            u0_watch,
             node_pairs,
         })
     }
@@ -524,7 +525,7 @@ impl CrackSystem {
     pub fn watched_displacement(&self, eq: &Secant, u: &mut [f64]) {
         let zf = &self.z_watch * &eq.force;
         for (r, &d) in self.watch.iter().enumerate() {
-            u[d] = eq.lambda * self.u0[d] - zf[r];
+            u[d] = eq.lambda * self.u0_watch[r] - zf[r];
         }
     }
 
@@ -670,10 +671,7 @@ pub fn reach_trigger(
             (last_side, w_lo) = (-1, 1.0);
             (lo, r_lo) = (eq, r);
         } else {
-            let narrow = hi
-                .as_ref()
-                .is_some_and(|(h, _)| h.lambda - lo.lambda <= 1e-9 * h.lambda);
-            if r <= 1.0 + TRIGGER_TOL || narrow {
+            if r <= 1.0 + TRIGGER_TOL {
                 return Ok(Reach::Triggered {
                     eq,
                     ratio: r,
@@ -686,15 +684,13 @@ pub fn reach_trigger(
             (last_side, w_hi) = (1, 1.0);
             hi = Some((eq, r));
         }
-        if let Some((h, _)) = &hi {
-            if h.lambda - lo.lambda <= 1e-9 * h.lambda {
-                let (eq, r) = hi.take().map_or((lo.clone(), r_lo), |x| x);
-                return Ok(Reach::Triggered {
-                    eq,
-                    ratio: r,
-                    evaluations,
-                });
-            }
+        // The bracket has closed on a jump of the ratio across 1 (damage running away).
+        if let Some((h, r_hi)) = hi.take_if(|(h, _)| h.lambda - lo.lambda <= 1e-9 * h.lambda) {
+            return Ok(Reach::Triggered {
+                eq: h,
+                ratio: r_hi,
+                evaluations,
+            });
         }
     }
 }
