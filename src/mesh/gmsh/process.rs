@@ -258,6 +258,17 @@ fn run_captured(
                 ),
             });
         }
+        if let Some(signo) = crate::interrupt::requested() {
+            let _ = child.kill();
+            let _ = child.wait();
+            return Err(Error::GmshFailed {
+                geo: what.to_path_buf(),
+                message: format!(
+                    "stopped by {} (gmsh killed and reaped)",
+                    crate::interrupt::signal_name(signo)
+                ),
+            });
+        }
         // Polls back off to 2 ms: a mesh takes 0.1-0.3 s, and a 20 ms cap cost 10 ms per
         // remesh on average (a quasi-static run remeshes 30-40 times in a few seconds).
         std::thread::sleep(nap);

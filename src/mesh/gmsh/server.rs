@@ -227,6 +227,9 @@ impl GmshServer {
                     if Instant::now() >= deadline {
                         return Err(timed_out(timeout_s));
                     }
+                    if let Some(stop) = stopped() {
+                        return Err(stop);
+                    }
                     std::thread::sleep(Duration::from_micros(200));
                 }
                 Err(e) => return Err(format!("cannot open the request pipe: {e}")),
@@ -256,11 +259,17 @@ impl GmshServer {
         loop {
             let left = deadline.saturating_duration_since(Instant::now());
             let rx = if stderr { &self.stderr } else { &self.stdout };
-            match rx.recv_timeout(left) {
+            // wake up now and then to honour a stop request (a mesh can take minutes)
+            match rx.recv_timeout(left.min(STOP_POLL)) {
                 Ok(line) if line.trim_end().ends_with(marker) => return Ok(text),
                 Ok(line) => {
                     text.push_str(&line);
                     text.push('\n');
+                }
+                Err(RecvTimeoutError::Timeout) if left > STOP_POLL => {
+                    if let Some(stop) = stopped() {
+                        return Err(stop);
+                    }
                 }
                 Err(RecvTimeoutError::Timeout) => return Err(timed_out(timeout_s)),
                 Err(RecvTimeoutError::Disconnected) => {
@@ -351,6 +360,20 @@ fn fail(p: &Path, message: String) -> Error {
         geo: p.to_path_buf(),
         message,
     }
+}
+
+/// How often a wait for gmsh checks for a stop request ([`crate::interrupt`]).
+const STOP_POLL: Duration = Duration::from_millis(50);
+
+/// The failure message of a mesh cut short by a stop request, if one came. The caller
+/// drops the server, which kills and reaps gmsh.
+fn stopped() -> Option<String> {
+    crate::interrupt::requested().map(|signo| {
+        format!(
+            "stopped by {} (gmsh killed and reaped)",
+            crate::interrupt::signal_name(signo)
+        )
+    })
 }
 
 fn timed_out(timeout_s: f64) -> String {
