@@ -17,11 +17,14 @@ pub fn check(case_path: &Path) -> Result<()> {
 }
 
 /// `tearpath mesh CASE.json --out DIR`: mesh the initial scene into DIR/iter_000/.
-pub fn mesh(case_path: &Path, out: &Path) -> Result<()> {
+pub fn mesh(case_path: &Path, out: &Path, force: bool) -> Result<()> {
+    use tearpath::output::claim::{dir_for, Overwrite};
     let case = Case::from_file(case_path)?;
     geometry::validate(&case, &case.geometry).map_err(|e| in_file(e, case_path))?;
     tearpath::mesh::gmsh::gmsh_version()?;
-    let m = mesh_iteration(&case, &case.geometry, &iteration_dir(out, 0))?;
+    let dir = iteration_dir(out, 0);
+    dir_for(&dir, "mesh", Overwrite::from_flag(force))?;
+    let m = mesh_iteration(&case, &case.geometry, &dir)?;
     out!(
         "{}",
         serde_json::to_string_pretty(&m.stats).unwrap_or_default()

@@ -49,9 +49,12 @@ pub enum Command {
     Mesh {
         /// Case file (JSON).
         case: PathBuf,
-        /// Output directory.
+        /// Output directory (its iter_000/ must be new or empty, unless --force).
         #[arg(long)]
         out: PathBuf,
+        /// Replace the files of an existing DIR/iter_000/.
+        #[arg(long)]
+        force: bool,
     },
     /// Run the propagation loop: the crack finds its own path. Ctrl-C or SIGTERM stop it
     /// at the next safe point with complete files (`--resume DIR` goes on from there).
@@ -87,9 +90,12 @@ pub enum Command {
         /// Path files (path.json / reference_path.json).
         #[arg(required = true)]
         paths: Vec<PathBuf>,
-        /// Output SVG file.
+        /// Output SVG file (new, unless --force; never one of the inputs).
         #[arg(long)]
         out: PathBuf,
+        /// Replace an existing output file.
+        #[arg(long)]
+        force: bool,
     },
     /// Run a case over a grid of settings that trade speed for accuracy; writes
     /// DIR/sweep.csv, speed_accuracy.svg, convergence.svg, paths.svg, study.svg and
@@ -156,7 +162,7 @@ pub fn run(cli: Cli) -> Result<i32> {
     let done = |r: Result<()>| r.map(|()| 0);
     match cli.command {
         Command::Check { case } => done(check::check(&case)),
-        Command::Mesh { case, out } => done(check::mesh(&case, &out)),
+        Command::Mesh { case, out, force } => done(check::mesh(&case, &out, force)),
         Command::Run {
             resume: Some(dir), ..
         } => run::resume(&dir),
@@ -170,7 +176,12 @@ pub fn run(cli: Cli) -> Result<i32> {
             "`tearpath run` needs CASE.json and --out DIR, or --resume DIR".into(),
         )),
         Command::Compare { a, b, tol } => done(studies::compare(&a, &b, tol)),
-        Command::Plot { case, paths, out } => done(studies::plot(&case, &paths, &out)),
+        Command::Plot {
+            case,
+            paths,
+            out,
+            force,
+        } => done(studies::plot(&case, &paths, &out, force)),
         Command::Sweep {
             case,
             out,

@@ -34,8 +34,9 @@ fn print_compare(r: &CompareReport) {
 }
 
 /// `tearpath plot CASE PATH... --out FIG.svg`.
-pub fn plot(case: &Path, paths: &[PathBuf], out: &Path) -> Result<()> {
-    tearpath::output::svg::plot_command(case, paths, out)?;
+pub fn plot(case: &Path, paths: &[PathBuf], out: &Path, force: bool) -> Result<()> {
+    use tearpath::output::claim::Overwrite;
+    tearpath::output::svg::plot_command(case, paths, out, Overwrite::from_flag(force))?;
     out!("wrote {}", out.display());
     Ok(())
 }

@@ -1,5 +1,7 @@
 //! Output files: atomic writes, VTU (ParaView), PVD time series, pretty JSON, SVG.
 //!
+//! - [`claim`]: whether a command may write where it was told to (never over a file it did
+//!   not create, unless `--force`; never over its own input);
 //! - [`writer`]: the background [`Writer`] that formats and writes a run's per-iteration
 //!   files in order;
 //! - [`json`]: [`atomic_write`] (every writer goes through it: a crash never leaves a
@@ -7,6 +9,7 @@
 //! - [`vtu`]: [`Vtu`], the VTK XML unstructured grid, and its layout of a mesh;
 //! - [`svg`]: drawings of meshes and paths, and x-y charts.
 
+pub mod claim;
 pub mod json;
 pub mod svg;
 pub mod vtu;

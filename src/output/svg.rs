@@ -270,8 +270,13 @@ pub fn plot_command(
     case: &std::path::Path,
     paths: &[std::path::PathBuf],
     out: &std::path::Path,
+    overwrite: crate::output::claim::Overwrite,
 ) -> crate::Result<()> {
     const WIDTH: f64 = 800.0;
+    let inputs: Vec<&std::path::Path> = std::iter::once(case)
+        .chain(paths.iter().map(|p| p.as_path()))
+        .collect();
+    crate::output::claim::file_for(out, &inputs, overwrite)?;
     let case_path = case;
     let case = crate::case::Case::from_file(case)?;
     const COLOURS: [&str; 6] = ["#d00", "#06c", "#090", "#c60", "#909", "#000"];

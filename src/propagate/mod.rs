@@ -387,17 +387,7 @@ impl Run<'_> {
 }
 
 fn prepare_out_dir(out: &Path) -> Result<()> {
-    if out.exists() {
-        let mut entries = std::fs::read_dir(out)
-            .map_err(|e| Error::io(out, "cannot read output directory", e))?;
-        if entries.next().is_some() {
-            return Err(Error::Usage(format!(
-                "output directory {} is not empty; give a new directory (tearpath never overwrites a run)",
-                out.display()
-            )));
-        }
-    }
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, "cannot create output directory", e))
+    crate::output::claim::new_dir(out, "run")
 }
 
 enum Advanced {

@@ -185,15 +185,8 @@ fn prepare_directory(out: &Path, replot: bool, jobs: &[runner::Job]) -> Result<P
                 jobs.first().map_or("r00_default", |j| j.id.as_str())
             )));
         }
-    } else if out.exists()
-        && std::fs::read_dir(out)
-            .map(|mut d| d.next().is_some())
-            .unwrap_or(false)
-    {
-        return Err(Error::Usage(format!(
-            "output directory {} is not empty; give a new directory (tearpath never overwrites a sweep)",
-            out.display()
-        )));
+    } else {
+        crate::output::claim::new_dir(out, "sweep")?;
     }
     std::fs::create_dir_all(&runs_dir)
         .map_err(|e| Error::io(&runs_dir, "cannot create sweep directory", e))?;
