@@ -27,16 +27,27 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
         .suffix(".tmp")
         .tempfile_in(dir)
         .map_err(|e| Error::io(dir, "cannot create a temporary file in", e))?;
-    tmp.write_all(bytes)
+    // the File itself: `NamedTempFile`'s own write wraps the OS error in the temporary path
+    tmp.as_file_mut()
+        .write_all(bytes)
         .and_then(|_| {
             use std::os::unix::fs::PermissionsExt;
             tmp.as_file()
                 .set_permissions(std::fs::Permissions::from_mode(0o644))
         })
-        .map_err(|e| Error::io(tmp.path(), "cannot write", e))?;
+        .map_err(|e| Error::io(path, "cannot write", bare(e)))?;
     tmp.persist(path)
-        .map_err(|e| Error::io(path, "cannot rename the temporary file onto", e.error))?;
+        .map_err(|e| Error::io(path, "cannot rename the temporary file onto", bare(e.error)))?;
     Ok(())
+}
+
+/// The OS error of `e` without the temporary file's path that `tempfile` wraps it in (the
+/// message names the file the user asked for, not `.tearpath-XXXX.tmp`).
+fn bare(e: std::io::Error) -> std::io::Error {
+    match e.raw_os_error() {
+        Some(code) => std::io::Error::from_raw_os_error(code),
+        None => e,
+    }
 }
 
 /// Write `value` as pretty JSON (with a final newline), atomically.

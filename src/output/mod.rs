@@ -7,10 +7,12 @@
 //! - [`json`]: [`atomic_write`] (every writer goes through it: a crash never leaves a
 //!   half-written file behind), [`write_json`], [`write_pvd`];
 //! - [`vtu`]: [`Vtu`], the VTK XML unstructured grid, and its layout of a mesh;
+//! - [`storage`]: what a full disk or a file-size limit looks like, for messages;
 //! - [`svg`]: drawings of meshes and paths, and x-y charts.
 
 pub mod claim;
 pub mod json;
+pub mod storage;
 pub mod svg;
 pub mod vtu;
 pub mod writer;

@@ -206,6 +206,8 @@ struct Io {
     /// Writes the per-iteration files in the background (flushed by `finish`).
     writer: output::Writer,
     history: History,
+    /// Disk space held for the final files (released by `finish`).
+    reserve: output::storage::Reserve,
 }
 
 /// Run the propagation loop of `case` into `out` (created; must be empty or absent),
@@ -228,8 +230,9 @@ pub fn run_with(
     let end_time = end_time(case)?;
     let solve_case = solve_case(case)?;
     prepare_out_dir(out)?;
+    let reserve = output::storage::Reserve::claim(out)?;
     let history = History::create(&out.join("history.csv"))?;
-    let mut r = Run::new(case, solve_case, out, observer, history);
+    let mut r = Run::new(case, solve_case, out, observer, (history, reserve));
     for w in case_warnings(case) {
         r.warn(w);
     }
@@ -253,7 +256,8 @@ pub fn resume(dir: &Path, observer: &mut dyn Observer) -> Result<RunSummary> {
         cp.history_bytes,
         cp.history_next_time,
     )?;
-    let mut r = Run::new(&cp.case, solve_case, dir, observer, history);
+    let reserve = output::storage::Reserve::claim(dir)?;
+    let mut r = Run::new(&cp.case, solve_case, dir, observer, (history, reserve));
     r.geometry = cp.geometry;
     r.carry.load_factor = cp.load_factor;
     r.carry.cut = cp.cut;
@@ -303,7 +307,7 @@ impl<'a> Run<'a> {
         solve_case: Case,
         out: &Path,
         observer: &'a mut dyn Observer,
-        history: History,
+        (history, reserve): (History, output::storage::Reserve),
     ) -> Run<'a> {
         Run {
             case,
@@ -329,6 +333,7 @@ impl<'a> Run<'a> {
                 mesher: gmsh::Mesher::new(),
                 writer: output::Writer::new(),
                 history,
+                reserve,
             },
         }
     }
@@ -378,8 +383,13 @@ impl Run<'_> {
             (Err(e), None) => {
                 self.rec.summary.status = RunStatus::Failed;
                 self.rec.summary.reason = e.to_string();
-                // Best effort: the error itself is what the user must see.
-                let _ = self.finish();
+                // Best effort: the error itself is what the user must see; a summary that
+                // cannot be written (the same full disk, say) is said, not hidden.
+                if let Err(lost) = self.finish() {
+                    self.report(&Event::Warning(&format!(
+                        "summary.json not written after the failure: {lost}"
+                    )));
+                }
                 Err(e)
             }
         }

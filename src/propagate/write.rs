@@ -128,9 +128,11 @@ impl Run<'_> {
         }
         self.rec.summary.crack_length_m = self.geometry.cracks.iter().map(|c| c.length()).sum();
         self.rec.summary.wall_s.total = self.rec.started.elapsed().as_secs_f64();
-        self.io.history.flush()?;
-        self.write_path()?;
-        output::write_json(&self.out.join("summary.json"), &self.rec.summary)?;
-        written
+        // the space held for these last files; each is attempted whatever the others did
+        self.io.reserve.release();
+        let history = self.io.history.flush();
+        let path = self.write_path();
+        let summary = output::write_json(&self.out.join("summary.json"), &self.rec.summary);
+        summary.and(history).and(path).and(written)
     }
 }

@@ -451,6 +451,10 @@ impl MeshJob {
                 }
                 Ok(_) => {}
             }
+            if !problems.is_empty() {
+                let dir = msh.parent().unwrap_or(Path::new("."));
+                problems.extend(crate::output::storage::shortage(dir));
+            }
         }
         if !problems.is_empty() {
             return Err(self.set_aside(problems.join("; ")));
