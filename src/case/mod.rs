@@ -9,6 +9,7 @@
 //!
 //! The README's "Case-file reference" documents the same fields for users.
 
+pub mod plausibility;
 pub mod warnings;
 
 use std::collections::BTreeMap;

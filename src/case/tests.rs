@@ -137,6 +137,33 @@ fn load_on_unknown_boundary_is_rejected() {
 }
 
 #[test]
+fn a_boundary_fixed_and_moved_in_the_same_component_is_refused() {
+    // the top fixed in y and pulled in y
+    let s = MINIMAL.replace(
+        "\"boundary\": \"bottom\", \"components\": [\"x\", \"y\"]",
+        "\"boundary\": \"top\", \"components\": [\"y\"]",
+    );
+    let e = parse(&s).unwrap_err().to_string();
+    assert!(
+        e.contains("loads[1]") && e.contains("loads[0]") && e.contains("y displacement"),
+        "{e}"
+    );
+    // fixed in x and pulled in y: no contradiction
+    let ok = MINIMAL.replace(
+        "\"boundary\": \"bottom\", \"components\": [\"x\", \"y\"]",
+        "\"boundary\": \"top\", \"components\": [\"x\"]",
+    );
+    parse(&ok).unwrap();
+    // moved twice
+    let twice = MINIMAL.replace(
+        "\"ramp_time\": 1e-3}]",
+        "\"ramp_time\": 1e-3}, {\"type\": \"displacement\", \"boundary\": \"top\", \"component\": \"y\", \"velocity\": -0.01, \"ramp_time\": 1e-3}]",
+    );
+    let e = parse(&twice).unwrap_err().to_string();
+    assert!(e.contains("loads[2]") && e.contains("moved twice"), "{e}");
+}
+
+#[test]
 fn static_start_is_refused_for_a_neo_hookean_body() {
     let text = MINIMAL
         .replace("\"linear_elastic\"", "\"neo_hookean\"")

@@ -12,8 +12,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::raw::{
-    BoundaryPiece, CaseFile, CohesiveFile, CrackEnd, GeometryFile, Hole, LoadFile, MaterialFile,
-    MaterialModel, MeshFile, OnCut, PropagationFile, SolverFile, TriggerFile,
+    BoundaryPiece, CaseFile, CohesiveFile, Component, CrackEnd, GeometryFile, Hole, LoadFile,
+    MaterialFile, MaterialModel, MeshFile, OnCut, PropagationFile, SolverFile, TriggerFile,
 };
 use super::{
     signed_area, Case, CohesiveLaw, Crack, Criterion, Geometry, Load, Material, MeshSizes, Point,
@@ -328,7 +328,41 @@ fn loads(
         }
         out.push(load(c, &f, l, boundaries.get(b))?);
     }
+    refuse_contradictions(c, &out)?;
     Ok(out)
+}
+
+/// Refuses two loads that prescribe the displacement of the same component of the same
+/// boundary piece (fixed and driven, or driven twice): the body cannot do both, and the
+/// solver would silently keep one of them.
+fn refuse_contradictions(c: &Checker, loads: &[Load]) -> Result<()> {
+    let prescribed = |l: &Load| -> Vec<Component> {
+        match l {
+            Load::Fixed { components, .. } => components.clone(),
+            Load::Displacement { component, .. } => vec![*component],
+            Load::Traction { .. } => vec![],
+        }
+    };
+    for (j, lj) in loads.iter().enumerate() {
+        for (i, li) in loads[..j].iter().enumerate() {
+            if li.boundary() != lj.boundary() {
+                continue;
+            }
+            let pi = prescribed(li);
+            if let Some(comp) = prescribed(lj).into_iter().find(|k| pi.contains(k)) {
+                return Err(c.err(
+                    format!("loads[{j}]"),
+                    format!(
+                        "prescribes the {} displacement of boundary `{}` that loads[{i}] \
+                         already prescribes (fixed and moved, or moved twice); keep one",
+                        ["x", "y"][comp.index()],
+                        lj.boundary()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Reads one load (`f` is its field, `loads[i]`) and the boundary `piece` it names;

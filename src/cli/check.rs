@@ -12,6 +12,12 @@ pub fn check(case_path: &Path) -> Result<()> {
     let case = Case::from_file(case_path)?;
     geometry::validate(&case, &case.geometry).map_err(|e| in_file(e, case_path))?;
     out!("{}", describe(&case).trim_end());
+    let warnings = tearpath::case::warnings::case_warnings(&case)
+        .into_iter()
+        .chain(tearpath::case::plausibility::plausibility_warnings(&case));
+    for w in warnings {
+        err!("warning: {w}");
+    }
     out!("ok: {} is valid", case_path.display());
     Ok(())
 }

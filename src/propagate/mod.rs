@@ -233,7 +233,8 @@ pub fn run_with(
     let reserve = output::storage::Reserve::claim(out)?;
     let history = History::create(&out.join("history.csv"))?;
     let mut r = Run::new(case, solve_case, out, observer, (history, reserve));
-    for w in case_warnings(case) {
+    let plausible = crate::case::plausibility::plausibility_warnings(case);
+    for w in case_warnings(case).into_iter().chain(plausible) {
         r.warn(w);
     }
     let outcome = r.iterate(end_time, 0, None);

@@ -289,7 +289,9 @@ mod tests {
         };
         let ok = case(&format!("{fixed}, {}", disp(1e-3)));
         assert_eq!(proportional_ramp(&ok).expect("proportional"), 1e-3);
-        let two = case(&format!("{fixed}, {}, {}", disp(1e-3), disp(2e-3)));
+        // the top moved up and, on another ramp, sideways
+        let sideways = disp(2e-3).replace(r#""component": "y""#, r#""component": "x""#);
+        let two = case(&format!("{fixed}, {}, {sideways}", disp(1e-3)));
         let msg = proportional_ramp(&two).expect_err("two ramps").to_string();
         assert!(
             msg.contains("loads[2]") && msg.contains("one ramp time"),
