@@ -173,6 +173,21 @@ pub enum Error {
         source: Box<Error>,
     },
 
+    /// A run that went to its end but whose energy balance says the answer cannot be
+    /// trusted (issue 12: E = 1e300 ran at a 95% error and reported "finished").
+    #[error(
+        "the energy balance error reached {:.1}% (limit {:.0}%): the answer is not \
+         trustworthy (a time step, load or material out of range?); every file is written",
+        percent(.max_error),
+        percent(.limit)
+    )]
+    EnergyBalance {
+        /// Largest balance error of the run \[-\].
+        max_error: f64,
+        /// [`crate::propagate::verdict::ENERGY_FAIL`] \[-\].
+        limit: f64,
+    },
+
     /// Mapping the state between meshes failed.
     #[error("mapping: {0}")]
     Mapping(String),
@@ -196,6 +211,11 @@ pub enum Error {
     Output(String),
 }
 
+/// A fraction as a percentage, for messages.
+fn percent(x: &f64) -> f64 {
+    100.0 * x
+}
+
 impl Error {
     /// Exit code of the `tearpath` binary for this error: the one exit-code table of
     /// tearpath (the README and `docs/` show the same).
@@ -207,7 +227,7 @@ impl Error {
     /// | 2 | bad input: the case file, its geometry, a path file, the command line |
     /// | 3 | gmsh: missing, unsupported version, or it failed on a mesh |
     /// | 4 | the mesh read back is malformed or fails a check |
-    /// | 5 | a solver stopped: NaN, an inverted element, an unstable step, a static solve or Newton that failed, stress intensity factors |
+    /// | 5 | a solver stopped: NaN, an inverted element, an unstable step, a static solve or Newton that failed, stress intensity factors; or a run ended with an energy balance error above 10% |
     /// | 6 | the state could not be mapped between meshes |
     /// | 7 | `compare`: the paths differ by more than the tolerance |
     ///
@@ -224,9 +244,11 @@ impl Error {
             | Error::Usage(_) => 2,
             Error::GmshMissing(_) | Error::GmshVersion { .. } | Error::GmshFailed { .. } => 3,
             Error::Msh { .. } | Error::MeshCheck(_) => 4,
-            Error::Solver { .. } | Error::StaticSolve(_) | Error::Newton { .. } | Error::Sif(_) => {
-                5
-            }
+            Error::Solver { .. }
+            | Error::StaticSolve(_)
+            | Error::Newton { .. }
+            | Error::Sif(_)
+            | Error::EnergyBalance { .. } => 5,
             Error::Propagation { source, .. } => source.exit_code(),
             Error::Mapping(_) => 6,
             Error::PathsDiffer { .. } => 7,

@@ -62,6 +62,9 @@ impl Run<'_> {
                 }
             }
             self.carry.cut |= step.cut;
+            if self.rec.summary.increments == 0 {
+                self.rec.summary.samples_before_first_trigger = Some(self.rec.balance.len());
+            }
             self.rec.summary.increments += 1;
             let rec = IncrementRecord {
                 iteration: k,

@@ -43,6 +43,7 @@ pub mod records;
 mod static_cohesive;
 mod static_lefm;
 mod trigger;
+pub mod verdict;
 mod write;
 
 use std::path::{Path, PathBuf};
@@ -367,6 +368,7 @@ impl Run<'_> {
         match (outcome, self.stop_requested()) {
             (Ok(Stop::Interrupted), Some(signo)) => {
                 self.interrupted(signo, None);
+                let _ = self.verdict();
                 self.finish()?;
                 Ok(self.rec.summary)
             }
@@ -378,6 +380,13 @@ impl Run<'_> {
             (Ok(stop), _) => {
                 self.rec.summary.status = RunStatus::Finished;
                 self.rec.summary.reason = stop.describe();
+                // a run can go to its end and still be wrong: then it is failed
+                if let Some(e) = self.verdict() {
+                    self.rec.summary.status = RunStatus::Failed;
+                    self.rec.summary.reason = format!("{e} (the run itself: {})", stop.describe());
+                    self.finish()?;
+                    return Err(e);
+                }
                 self.finish()?;
                 Ok(self.rec.summary)
             }

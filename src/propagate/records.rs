@@ -166,6 +166,10 @@ pub struct RunSummary {
     /// their time integrals over the second half of the time before it (see
     /// [`approach_ratio`]); the quasi-static warning reads this one.
     pub kinetic_strain_ratio_approach: Option<f64>,
+    /// History samples before the first increment (None before it) \[-\]: the explicit
+    /// method's load rise should have at least [`super::verdict::MIN_SAMPLES`].
+    #[serde(default)]
+    pub samples_before_first_trigger: Option<usize>,
     /// What the user should know about the run's validity (e.g. loading too fast to be
     /// quasi-static); also printed on the terminal.
     pub warnings: Vec<String>,
@@ -218,6 +222,7 @@ impl RunSummary {
             max_energy_balance_error: 0.0,
             kinetic_strain_ratio_first_trigger: None,
             kinetic_strain_ratio_approach: None,
+            samples_before_first_trigger: None,
             warnings: vec![],
             final_energies: None,
             time_step_s: vec![],
