@@ -313,7 +313,10 @@ impl Case {
     }
 
     /// Parse and validate case JSON; `path` is used in messages only.
+    /// A UTF-8 byte order mark at the start (Windows editors write one) is skipped, as RFC
+    /// 8259 section 8.1 allows.
     pub fn from_json(text: &str, path: &Path) -> Result<Case> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let raw: CaseFile = serde_json::from_str(text).map_err(|e| Error::CaseSyntax {
             path: path.to_path_buf(),
             message: e.to_string(),

@@ -174,3 +174,9 @@ fn static_start_is_refused_for_a_neo_hookean_body() {
     let msg = parse(&text).expect_err("refused").to_string();
     assert!(msg.contains("solver.static_start"), "{msg}");
 }
+
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    let with_bom = format!("\u{feff}{MINIMAL}");
+    assert_eq!(parse(&with_bom).unwrap(), parse(MINIMAL).unwrap());
+}
