@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Run every sweep preset on a case and store its CSV and charts under
-# cases/<case>/sweep/<preset>/ (the figures the README shows). Usage:
+# cases/<case>/sweep/<preset>/ (the figures docs/studies.md shows). Usage:
 #   scripts/sweep_all.sh cases/beam_mixed_mode/case.json [preset ...]
 # Presets default to all of them; the runs' full output stays in a temporary directory,
 # printed at the end. JOBS=N runs N at once (default: the cores), REPEAT=N runs every point

@@ -1,4 +1,4 @@
-//! The stability studies of the README that concern the beam (paper case A), pinned with
+//! The stability studies of docs/studies.md that concern the beam (paper case A), pinned with
 //! one small sweep (`tearpath::studies::sweep`): each test states the finding of the full study
 //! (`tearpath sweep cases/beam_mixed_mode/case.json --preset P`) and asserts it on the runs
 //! of this grid, with a margin.

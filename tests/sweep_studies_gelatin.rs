@@ -1,4 +1,4 @@
-//! The stability studies of the README, pinned on the gelatin case (paper case B) with one
+//! The stability studies of docs/studies.md, pinned on the gelatin case (paper case B) with one
 //! small sweep (`tearpath::studies::sweep`, the library behind `tearpath sweep`): each test states a
 //! finding of the full study (`tearpath sweep cases/gelatin_tension/case.json --preset P`)
 //! and asserts it on the runs of this grid, with a margin.

@@ -7,7 +7,7 @@
 //! Pa, J/m^2, kg/m^3, s. Angles are degrees in the file and radians inside [`Case`] (fields
 //! named `*_rad`).
 //!
-//! The README's "Case-file reference" documents the same fields for users.
+//! `docs/case-file.md` documents the same fields for users.
 
 pub mod warnings;
 

@@ -7,7 +7,7 @@
 //! \[J/m^2\], \[kg/m^3\], \[s\]; angles are \[deg\] in the file. The enums below are shared with the
 //! validated [`super::Case`] (a validated hole or boundary piece is the one the file gave).
 //!
-//! The README's "Case-file reference" documents the same fields for users.
+//! `docs/case-file.md` documents the same fields for users.
 
 use std::collections::BTreeMap;
 
