@@ -5,9 +5,11 @@
 //! - [`json`]: [`atomic_write`] (every writer goes through it: a crash never leaves a
 //!   half-written file behind), [`write_json`], [`write_pvd`];
 //! - [`vtu`]: [`Vtu`], the VTK XML unstructured grid, and its layout of a mesh;
-//! - [`svg`]: drawings of meshes and paths, and x-y charts.
+//! - [`svg`]: drawings of meshes and paths, and x-y charts;
+//! - [`report`]: `report.html`, the page about one run.
 
 pub mod json;
+pub mod report;
 pub mod svg;
 pub mod vtu;
 pub mod writer;

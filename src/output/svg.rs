@@ -385,7 +385,8 @@ fn ticks(lo: f64, hi: f64, log: bool) -> Vec<f64> {
             .find(|s| *s >= raw)
             .unwrap_or(10.0 * mag);
         let mut v = (lo / step).ceil() * step;
-        while v <= hi + 1e-9 * step {
+        // a step below the values' resolution would never advance: at most 100 ticks
+        while v <= hi + 1e-9 * step && t.len() < 100 {
             t.push(if v.abs() < 1e-12 * step { 0.0 } else { v });
             v += step;
         }
@@ -409,6 +410,12 @@ fn tick_label(v: f64) -> String {
 /// then, in this order, the title and notes, the frame and ticks, the reference lines, the
 /// series with their legend, the marks and the notes on points left out or clamped.
 pub fn chart_svg(c: &Chart, w: f64, h: f64) -> String {
+    chart_svg_styled(c, w, h, true)
+}
+
+/// [`chart_svg`] with the series that are lines drawn without their dots (`dots` false):
+/// for long sampled series such as a run's history, where a dot per sample hides the line.
+pub fn chart_svg_styled(c: &Chart, w: f64, h: f64, dots: bool) -> String {
     let area = ChartArea::new(c, w, h);
     let mut s = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w:.0}\" height=\"{h:.0}\" viewBox=\"0 0 {w:.0} {h:.0}\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
@@ -416,7 +423,7 @@ pub fn chart_svg(c: &Chart, w: f64, h: f64) -> String {
     chart_title(&mut s, c, &area);
     chart_axes(&mut s, c, &area);
     chart_h_lines(&mut s, c, &area);
-    chart_series(&mut s, c, &area);
+    chart_series(&mut s, c, &area, dots);
     chart_marks(&mut s, c, &area);
     chart_footnotes(&mut s, &area);
     s.push_str("</svg>\n");
@@ -445,7 +452,8 @@ fn axis_range(vals: impl Iterator<Item = f64>, log: bool, extra: &[f64]) -> (f64
         }
         (lo / 1.3, hi * 1.3)
     } else {
-        if hi - lo <= 1e-300 {
+        // equal values, or equal but for rounding (1e-9 of their size): a span around them
+        if hi - lo <= 1e-9 * lo.abs().max(hi.abs()) || hi - lo <= 1e-300 {
             lo -= 0.5 * lo.abs().max(1.0);
             hi += 0.5 * hi.abs().max(1.0);
         }
@@ -593,7 +601,7 @@ fn chart_h_lines(s: &mut String, c: &Chart, a: &ChartArea) {
 }
 
 /// Every series: its line (if `line`), its dots, its legend entry.
-fn chart_series(s: &mut String, c: &Chart, a: &ChartArea) {
+fn chart_series(s: &mut String, c: &Chart, a: &ChartArea, dots: bool) {
     for (i, se) in c.series.iter().enumerate() {
         let pts: Vec<[f64; 2]> = se
             .points
@@ -613,7 +621,7 @@ fn chart_series(s: &mut String, c: &Chart, a: &ChartArea) {
             );
             s.push_str(&d);
         }
-        for p in &pts {
+        for p in pts.iter().filter(|_| dots || !se.line) {
             let _ = writeln!(
                 s,
                 "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3.5\" fill=\"{}\"/>",
@@ -709,6 +717,18 @@ mod tests {
         assert_eq!(t, vec![0.0, 2.0, 4.0, 6.0]);
         let l = ticks(0.3, 40.0, true);
         assert!(l.contains(&1.0) && l.contains(&10.0) && l.iter().all(|v| *v >= 0.3 && *v <= 40.0));
+    }
+
+    /// A series of values equal but for rounding (a quasi-static run's trigger values, all
+    /// the trigger stress to 1e-13) used to give a tick step below their resolution, and
+    /// the tick loop never ended.
+    #[test]
+    fn values_equal_but_for_rounding_get_a_few_ticks() {
+        let (lo, hi) = axis_range([2000.0, 2000.0 * (1.0 + 1e-13)].into_iter(), false, &[]);
+        assert!(lo < 2000.0 && hi > 2000.0 && hi - lo >= 1.0, "({lo}, {hi})");
+        let t = ticks(lo, hi, false);
+        assert!((2..=10).contains(&t.len()), "{t:?}");
+        assert!(ticks(2000.0, 2000.0 + 1e-12, false).len() <= 100);
     }
 
     #[test]

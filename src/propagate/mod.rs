@@ -228,6 +228,8 @@ pub fn run_with(
     let end_time = end_time(case)?;
     let solve_case = solve_case(case)?;
     prepare_out_dir(out)?;
+    // the case as this run reads it (with any command-line override), for the report
+    output::write_json(&out.join("case.json"), case)?;
     let history = History::create(&out.join("history.csv"))?;
     let mut r = Run::new(case, solve_case, out, observer, history);
     for w in case_warnings(case) {

@@ -116,7 +116,7 @@ impl Run<'_> {
         Ok(())
     }
 
-    /// Final files: path.json, summary.json (always, also after an error).
+    /// Final files: path.json, summary.json, report.html (always, also after an error).
     pub(super) fn finish(&mut self) -> Result<()> {
         // the queued files of finished iterations first, whatever happens next
         let written = self.io.writer.flush();
@@ -131,6 +131,17 @@ impl Run<'_> {
         self.io.history.flush()?;
         self.write_path()?;
         output::write_json(&self.out.join("summary.json"), &self.rec.summary)?;
+        self.write_report();
         written
+    }
+
+    /// `report.html` from the files just written ([`output::report`]). Its failure does not
+    /// change how the run ended: the observer hears of it as a warning (the summary is
+    /// already on disk), and `tearpath report DIR` can try again.
+    fn write_report(&mut self) {
+        if let Err(e) = output::report::write_run_report(&self.out) {
+            let w = format!("report.html not written: {e}");
+            self.report(&Event::Warning(&w));
+        }
     }
 }

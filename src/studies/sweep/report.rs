@@ -131,7 +131,7 @@ fn knee_among(sw: &Sweep, keep: impl Fn(&RunResult) -> bool) -> Option<usize> {
 
 /// Index of the smallest wall time among the `(eligible, wall [s], error [m])` rows that are
 /// eligible with an error within `tol` \[m\] (a NaN error never is).
-fn cheapest_within(rows: impl Iterator<Item = (bool, f64, f64)>, tol: f64) -> Option<usize> {
+pub fn cheapest_within(rows: impl Iterator<Item = (bool, f64, f64)>, tol: f64) -> Option<usize> {
     rows.enumerate()
         .filter(|(_, (ok, _, err))| *ok && *err <= tol)
         .min_by(|(_, a), (_, b)| a.1.total_cmp(&b.1))
@@ -173,7 +173,8 @@ impl SweepReport {
     }
 }
 
-/// Write `sweep.csv` and the charts ([`charts`]) into `out`.
+/// Write `sweep.csv`, the charts ([`charts`]) and `report.html` (built from them,
+/// [`crate::output::report`]) into `out`.
 pub fn write_outputs(sw: &Sweep, base: &Case, out: &Path) -> Result<()> {
     atomic_write(&out.join("sweep.csv"), csv(sw).as_bytes())?;
     atomic_write(
@@ -189,6 +190,7 @@ pub fn write_outputs(sw: &Sweep, base: &Case, out: &Path) -> Result<()> {
         atomic_write(&out.join("paths_zoom.svg"), zoom.as_bytes())?;
     }
     atomic_write(&out.join("study.svg"), charts::study(sw, base).as_bytes())?;
+    crate::output::report::write_sweep_report(out)?;
     Ok(())
 }
 
