@@ -22,6 +22,7 @@ macro_rules! err {
 }
 
 mod check;
+mod progress;
 mod run;
 mod studies;
 
@@ -36,6 +37,13 @@ use tearpath::Result;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// No progress bar and no per-increment lines (`run`, `sweep`); warnings still show.
+    #[arg(long, short, global = true, conflicts_with = "verbose")]
+    pub quiet: bool,
+    /// The per-increment lines (`run`) and per-run lines (`sweep`) also on a terminal,
+    /// above the progress bar (they are always printed when stderr is not a terminal).
+    #[arg(long, short, global = true)]
+    pub verbose: bool,
 }
 
 #[derive(Debug, Subcommand)]
@@ -71,6 +79,12 @@ pub enum Command {
         /// iteration (its checkpoint); the path comes out as the uninterrupted run's.
         #[arg(long, value_name = "DIR", conflicts_with_all = ["case", "out"])]
         resume: Option<PathBuf>,
+    },
+    /// Rebuild DIR/report.html from the files of a run (finished, failed or interrupted)
+    /// or of a sweep (a folder with sweep.csv).
+    Report {
+        /// Run folder (the --out of `tearpath run`) or sweep folder (of `tearpath sweep`).
+        dir: PathBuf,
     },
     /// Compare two crack paths (path.json or reference_path.json).
     Compare {
@@ -154,21 +168,26 @@ pub enum BenchCommand {
 /// [`tearpath::Error::exit_code`]).
 pub fn run(cli: Cli) -> Result<i32> {
     let done = |r: Result<()>| r.map(|()| 0);
+    let v = progress::Verbosity {
+        quiet: cli.quiet,
+        verbose: cli.verbose,
+    };
     match cli.command {
         Command::Check { case } => done(check::check(&case)),
         Command::Mesh { case, out } => done(check::mesh(&case, &out)),
         Command::Run {
             resume: Some(dir), ..
-        } => run::resume(&dir),
+        } => run::resume(&dir, v),
         Command::Run {
             case: Some(case),
             out: Some(out),
             method,
             ..
-        } => run::run(&case, &out, method.map(Into::into)),
+        } => run::run(&case, &out, method.map(Into::into), v),
         Command::Run { .. } => Err(tearpath::Error::Usage(
             "`tearpath run` needs CASE.json and --out DIR, or --resume DIR".into(),
         )),
+        Command::Report { dir } => done(run::report(&dir)),
         Command::Compare { a, b, tol } => done(studies::compare(&a, &b, tol)),
         Command::Plot { case, paths, out } => done(studies::plot(&case, &paths, &out)),
         Command::Sweep {
@@ -187,6 +206,7 @@ pub fn run(cli: Cli) -> Result<i32> {
             jobs,
             repeat,
             replot,
+            v,
         )),
         Command::Bench {
             what: BenchCommand::Solver(args),

@@ -4,26 +4,42 @@
 use std::path::Path;
 
 use tearpath::case::{Case, Method};
-use tearpath::propagate::{self, Event, Flow, Observer, RunOptions, RunStatus, RunSummary};
+use tearpath::propagate::{self, RunOptions, RunStatus, RunSummary};
 use tearpath::Result;
+
+use super::progress::{RunProgress, Verbosity};
 
 /// `tearpath run CASE.json --out DIR [--method M]`: `method` overrides `solver.method`.
 /// Exit code 0 when the run finished, 128 + signo when a signal stopped it.
-pub fn run(case_path: &Path, out: &Path, method: Option<Method>) -> Result<i32> {
+pub fn run(case_path: &Path, out: &Path, method: Option<Method>, v: Verbosity) -> Result<i32> {
     let mut case = Case::from_file(case_path)?;
     if let Some(m) = method {
         case.solver.method = m;
     }
     tearpath::mesh::gmsh::gmsh_version()?;
-    let summary = propagate::run_with(&case, out, &RunOptions::default(), &mut Lines)?;
-    Ok(close(&summary, out))
+    let mut progress = RunProgress::new(v, case.solver.end_time);
+    let summary = propagate::run_with(&case, out, &RunOptions::default(), &mut progress);
+    progress.finish();
+    Ok(close(&summary?, out))
 }
 
 /// `tearpath run --resume DIR`: go on with the interrupted or failed run in DIR.
-pub fn resume(dir: &Path) -> Result<i32> {
+pub fn resume(dir: &Path, v: Verbosity) -> Result<i32> {
     tearpath::mesh::gmsh::gmsh_version()?;
-    let summary = propagate::resume(dir, &mut Lines)?;
-    Ok(close(&summary, dir))
+    let end_time = tearpath::output::report::RunFiles::read(dir)
+        .case
+        .and_then(|c| c.solver.end_time);
+    let mut progress = RunProgress::new(v, end_time);
+    let summary = propagate::resume(dir, &mut progress);
+    progress.finish();
+    Ok(close(&summary?, dir))
+}
+
+/// `tearpath report DIR`: rebuild the report.html of a run or a sweep folder.
+pub fn report(dir: &Path) -> Result<()> {
+    let file = tearpath::output::report::write_report(dir)?;
+    out!("wrote {}", file.display());
+    Ok(())
 }
 
 /// Print the closing lines; the exit code: 0 when the run finished, 128 + signo when a
@@ -31,46 +47,13 @@ pub fn resume(dir: &Path) -> Result<i32> {
 fn close(summary: &RunSummary, out: &Path) -> i32 {
     out!("{}", closing_line(summary));
     out!("wrote {}", out.display());
+    let report = out.join(tearpath::output::report::REPORT);
+    if report.is_file() {
+        out!("report: {}", report.display());
+    }
     match (summary.status, tearpath::interrupt::requested()) {
         (RunStatus::Interrupted, Some(signo)) => tearpath::interrupt::exit_code(signo),
         _ => 0,
-    }
-}
-
-/// One line on stderr per event worth a line.
-struct Lines;
-
-impl Observer for Lines {
-    fn event(&mut self, event: &Event<'_>) -> Flow {
-        match *event {
-            Event::Warning(w) => err!("warning: {w}"),
-            Event::StaticStart { time, fraction } => err!(
-                "static start at t = {time:.4e} s ({:.0}% of the trigger stress)",
-                100.0 * fraction
-            ),
-            Event::Meshed {
-                iteration: 0,
-                nodes,
-                triangles,
-                dt,
-            } => err!("iteration 0: {nodes} nodes, {triangles} triangles, dt = {dt:.3e} s"),
-            Event::Meshed { .. } => {}
-            Event::Increment {
-                count,
-                record: r,
-                new_tip,
-            } => err!(
-                "increment {count:>3}  t = {:.4e} s  load u = {:+.4e} m  F = {:+.4e} N  tip ({:.4e}, {:.4e}) m  theta_P = {:+6.2} deg{}",
-                r.time,
-                r.load_displacement,
-                r.load_force,
-                new_tip[0],
-                new_tip[1],
-                r.theta_p_deg,
-                if r.cut { "  (body cut)" } else { "" }
-            ),
-        }
-        Flow::Continue
     }
 }
 

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use tearpath::studies::bench::{self, BenchProgress, BenchReport, SolverBenchSettings};
 use tearpath::studies::compare::{self, CompareReport};
-use tearpath::studies::sweep::{self, SweepCommand, SweepProgress, SweepReport};
+use tearpath::studies::sweep::{self, SweepCommand, SweepReport};
 use tearpath::Result;
 
 /// `tearpath compare A B --tol M`: every crack's distances, the verdict; exit code 7 above
@@ -50,6 +50,7 @@ pub fn sweep(
     jobs: Option<usize>,
     repeat: usize,
     replot: bool,
+    v: super::progress::Verbosity,
 ) -> Result<()> {
     let cmd = SweepCommand {
         case,
@@ -60,34 +61,11 @@ pub fn sweep(
         repeat,
         replot,
     };
-    let report = sweep::sweep_command(&cmd, &print_sweep_progress)?;
-    print_sweep(&report);
+    let bar = super::progress::SweepBar::new(v);
+    let report = sweep::sweep_command(&cmd, &|p| bar.event(p));
+    bar.finish();
+    print_sweep(&report?);
     Ok(())
-}
-
-fn print_sweep_progress(p: SweepProgress<'_>) {
-    match p {
-        SweepProgress::Started {
-            runs,
-            case,
-            workers,
-            out,
-        } => err!(
-            "sweep: {runs} runs of {case} on {workers} worker(s) into {}",
-            out.display()
-        ),
-        SweepProgress::RunDone { done, total, run } => err!(
-            "  [{done}/{total}] {}: {} ({}), {} increments, {:.1} s",
-            run.id,
-            run.status,
-            run.reason,
-            run.increments,
-            run.wall_s
-        ),
-        SweepProgress::Round { round, rounds } => {
-            err!("sweep: round {round} of {rounds} (wall times only)")
-        }
-    }
 }
 
 fn print_sweep(report: &SweepReport) {
@@ -155,7 +133,7 @@ fn print_sweep(report: &SweepReport) {
         None => {}
     }
     out!(
-        "wrote {}/sweep.csv, speed_accuracy.svg, convergence.svg, paths.svg, paths_zoom.svg, study.svg",
+        "wrote {}/sweep.csv, report.html, speed_accuracy.svg, convergence.svg, paths.svg, paths_zoom.svg, study.svg",
         report.out.display()
     );
 }
