@@ -8,10 +8,12 @@
 //!   half-written file behind), [`write_json`], [`write_pvd`];
 //! - [`vtu`]: [`Vtu`], the VTK XML unstructured grid, and its layout of a mesh;
 //! - [`storage`]: what a full disk or a file-size limit looks like, for messages;
-//! - [`svg`]: drawings of meshes and paths, and x-y charts.
+//! - [`svg`]: drawings of meshes and paths, and x-y charts;
+//! - [`report`]: `report.html`, the page about one run.
 
 pub mod claim;
 pub mod json;
+pub mod report;
 pub mod storage;
 pub mod svg;
 pub mod vtu;

@@ -232,6 +232,8 @@ pub fn run_with(
     let solve_case = solve_case(case)?;
     prepare_out_dir(out)?;
     let reserve = output::storage::Reserve::claim(out)?;
+    // the case as this run reads it (with any command-line override), for the report
+    output::write_json(&out.join("case.json"), case)?;
     let history = History::create(&out.join("history.csv"))?;
     let mut r = Run::new(case, solve_case, out, observer, (history, reserve));
     let plausible = crate::case::plausibility::plausibility_warnings(case);

@@ -116,7 +116,7 @@ impl Run<'_> {
         Ok(())
     }
 
-    /// Final files: path.json, summary.json (always, also after an error).
+    /// Final files: path.json, summary.json, report.html (always, also after an error).
     pub(super) fn finish(&mut self) -> Result<()> {
         // the queued files of finished iterations first, whatever happens next
         let written = self.io.writer.flush();
@@ -133,6 +133,19 @@ impl Run<'_> {
         let history = self.io.history.flush();
         let path = self.write_path();
         let summary = output::write_json(&self.out.join("summary.json"), &self.rec.summary);
+        if summary.is_ok() {
+            self.write_report();
+        }
         summary.and(history).and(path).and(written)
+    }
+
+    /// `report.html` from the files just written ([`output::report`]). Its failure does not
+    /// change how the run ended: the observer hears of it as a warning (the summary is
+    /// already on disk), and `tearpath report DIR` can try again.
+    fn write_report(&mut self) {
+        if let Err(e) = output::report::write_run_report(&self.out) {
+            let w = format!("report.html not written: {e}");
+            self.report(&Event::Warning(&w));
+        }
     }
 }
