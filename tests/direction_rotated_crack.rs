@@ -16,7 +16,7 @@
 //! turn counter-clockwise, towards the vertical). alpha = 180 deg and -100 deg check the
 //! other quadrants.
 
-use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, Trigger};
+use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, RingRule, Trigger};
 use tearpath::fem::material::Lame;
 use tearpath::tip::criterion::{choose_direction, DirectionSettings};
 use tearpath::tip::lefm::{min_sed_angle, mts_angle};
@@ -38,6 +38,9 @@ fn settings() -> Propagation {
         max_increments: 1,
         on_cut: OnCut::Stop,
         direction_state: DirectionState::Explicit,
+        critical_distance: 1e-3,
+        rings_from_critical_distance: false,
+        ring_rule: RingRule::Largest,
     }
 }
 

@@ -22,7 +22,7 @@
 mod support;
 
 use support::crack_meshes::square_edge_crack;
-use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, Trigger};
+use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, RingRule, Trigger};
 use tearpath::fem::material::Lame;
 use tearpath::solve::linear::StaticProblem;
 use tearpath::tip::criterion::{choose_direction, trigger_value, DirectionSettings, TipPatch};
@@ -70,6 +70,9 @@ fn symmetric_tension_grows_straight_on_an_unsymmetric_mesh() {
                 max_increments: 1,
                 on_cut: OnCut::Stop,
                 direction_state: DirectionState::Explicit,
+                critical_distance: 1e-3,
+                rings_from_critical_distance: false,
+                ring_rule: RingRule::Largest,
             };
             let d = choose_direction(
                 &field,

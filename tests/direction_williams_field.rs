@@ -39,7 +39,7 @@ mod support;
 
 use support::crack_meshes::polar_crack_disk;
 use support::williams::{node_theta, williams_u};
-use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, Trigger};
+use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, RingRule, Trigger};
 use tearpath::fem::material::Lame;
 use tearpath::mesh::Mesh;
 use tearpath::solve::linear::StaticProblem;
@@ -62,6 +62,9 @@ fn settings(ring_radii: &[f64]) -> Propagation {
         max_increments: 1,
         on_cut: OnCut::Stop,
         direction_state: DirectionState::Explicit,
+        critical_distance: 1e-3,
+        rings_from_critical_distance: false,
+        ring_rule: RingRule::Largest,
     }
 }
 

@@ -82,7 +82,7 @@ use std::path::Path;
 use support::sif::{
     inclined_crack_plate, inclined_sizes, lame, solve_tension, westergaard_stress, NU,
 };
-use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, Trigger};
+use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, RingRule, Trigger};
 use tearpath::fem::material::Lame;
 use tearpath::fem::values::linear_element_value;
 use tearpath::mesh::iteration::Meshed;
@@ -103,6 +103,9 @@ fn settings(criterion: Criterion, radii: Vec<f64>) -> Propagation {
         max_increments: 1,
         on_cut: OnCut::Stop,
         direction_state: DirectionState::Explicit,
+        critical_distance: 1e-3,
+        rings_from_critical_distance: false,
+        ring_rule: RingRule::Largest,
     }
 }
 

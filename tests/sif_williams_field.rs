@@ -32,7 +32,7 @@ mod support;
 
 use support::crack_meshes::polar_crack_disk;
 use support::williams::{node_theta, williams_u};
-use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, Trigger};
+use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, RingRule, Trigger};
 use tearpath::fem::material::Lame;
 use tearpath::fem::values::linear_element_value;
 use tearpath::mesh::Mesh;
@@ -119,6 +119,9 @@ fn interaction_integral_recovers_the_prescribed_williams_k() {
                 max_increments: 1,
                 on_cut: OnCut::Stop,
                 direction_state: DirectionState::Explicit,
+                critical_distance: 1e-3,
+                rings_from_critical_distance: false,
+                ring_rule: RingRule::Largest,
             };
             let d = choose_direction(
                 &field,

@@ -26,7 +26,7 @@ pub use program::{ramp_displacement, ramp_factor, ramp_time_at, ramp_velocity};
 pub use raw::{
     BoundaryPiece, CaseFile, CohesiveFile, Component, CrackEnd, CrackFile, Criterion,
     DirectionState, GeometryFile, Hole, LoadFile, MaterialFile, MaterialModel, MeshFile, Method,
-    OnCut, PropagationFile, SolverFile, TriggerFile,
+    OnCut, PropagationFile, RingRule, SolverFile, TriggerFile,
 };
 pub use validate::{check_name, NAME_MAX};
 
@@ -266,6 +266,14 @@ pub struct Propagation {
     pub on_cut: OnCut,
     /// Which state the direction is taken on.
     pub direction_state: DirectionState,
+    /// Critical distance r_c \[m\]: GMTS reads the K + T field there; `ring_fractions`
+    /// are fractions of it.
+    pub critical_distance: f64,
+    /// The rings were given as fractions of `critical_distance` (`ring_fractions`): the
+    /// mesh was refined to resolve them ([`validate::RING_RESOLUTION`]).
+    pub rings_from_critical_distance: bool,
+    /// How the ring criterion picks and keeps the rings' extrema.
+    pub ring_rule: RingRule,
 }
 
 /// A validated case: what every stage of the program reads.

@@ -322,6 +322,56 @@ pub enum Criterion {
     SigmaNorm,
     /// Mean of the SED minima only.
     Sed,
+    /// Maximum tangential stress from the computed K_I, K_II (Erdogan and Sih 1963;
+    /// [`crate::tip::kink`]). Small strain only.
+    Mts,
+    /// Generalized MTS: the K + T field's hoop stress largest at `critical_distance`
+    /// (Smith, Ayatollahi and Pavier 2001). Small strain only.
+    Gmts,
+    /// Minimum strain energy density of the singular field from K_I, K_II (Sih 1974).
+    /// Small strain only.
+    KSed,
+    /// Maximum energy release rate of the kinked crack (Hussain, Pu and Underwood 1974).
+    /// Small strain only.
+    GMax,
+}
+
+impl Criterion {
+    /// The name in the case file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Criterion::Mean => "mean",
+            Criterion::SigmaNorm => "sigma_norm",
+            Criterion::Sed => "sed",
+            Criterion::Mts => "mts",
+            Criterion::Gmts => "gmts",
+            Criterion::KSed => "k_sed",
+            Criterion::GMax => "g_max",
+        }
+    }
+
+    /// One of the K-based criteria (the angle from the interaction integral's K's).
+    pub fn is_k_based(self) -> bool {
+        matches!(
+            self,
+            Criterion::Mts | Criterion::Gmts | Criterion::KSed | Criterion::GMax
+        )
+    }
+}
+
+/// How the ring criterion picks each ring's extremum and which rings it keeps
+/// ([`crate::tip::rings`]). Default: `largest`, the paper's rule.
+#[derive(Debug, Clone, Copy, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum RingRule {
+    /// Each ring gives its largest local sigma_norm maximum and its smallest admissible SED
+    /// minimum; every ring is kept (paper eq. 5 over all rings).
+    #[default]
+    Largest,
+    /// Comparable extrema on one ring are decided by the other rings, and a ring off the
+    /// median of the rings by more than [`crate::tip::rings::AGREE_TOL_DEG`] is rejected
+    /// ([`crate::tip::rings`], module doc).
+    Robust,
 }
 
 /// Which mechanical state the direction criterion samples at the trigger. Default
@@ -373,8 +423,29 @@ pub enum OnCut {
 pub struct PropagationFile {
     /// Increment length da \[m\], > 0. Default 4 x mesh.size_tip.
     pub increment_length: Option<f64>,
-    /// Direction criterion: `mean`, `sigma_norm` or `sed`. Default `mean`.
+    /// Direction criterion: the rings' `mean`, `sigma_norm` or `sed`, or from the K's of
+    /// the interaction integral `mts`, `gmts`, `k_sed`, `g_max` (small strain only).
+    /// Default `mean`.
     pub criterion: Option<Criterion>,
+    /// Critical distance r_c \[m\], > 0: the distance at which GMTS reads the K + T field,
+    /// and the length `ring_fractions` are fractions of. Default: the point-method critical
+    /// distance of the cohesive law, r_c = (1 / 2 pi) (K_Ic / sigma_max)^2 with
+    /// K_Ic^2 = E' G_c, E' = E / (1 - nu^2) (Taylor 2007, The Theory of Critical Distances,
+    /// eq. 2.6; the r_c of Smith, Ayatollahi and Pavier 2001).
+    #[serde(default)]
+    pub critical_distance: Option<f64>,
+    /// Sampling rings as fractions of `critical_distance` \[-\], strictly increasing, each
+    /// > 0: a material length, independent of the mesh (the mesh tip size is then refined
+    /// so that the innermost ring spans at least 4 tip sizes, by at most 4x; a warning when
+    /// that is not enough). Exclusive with `ring_radii`. Default: none (`ring_radii`).
+    #[serde(default)]
+    pub ring_fractions: Option<Vec<f64>>,
+    /// How the ring criterion picks each ring's extremum and which rings it keeps:
+    /// `largest` (the paper's: every ring's largest extremum, all kept) or `robust`
+    /// (comparable extrema decided by the other rings, outlying rings rejected;
+    /// [`crate::tip::rings`]). Default `largest`.
+    #[serde(default)]
+    pub ring_rule: Option<RingRule>,
     /// Half-width of theta_Range \[deg\], in (0, 90). Default 70.5 (arccos(1/3)).
     pub theta_range: Option<f64>,
     /// Sampling-ring radii \[m\], strictly increasing, at least one. Default: 4, 6, 8 x

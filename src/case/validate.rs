@@ -103,7 +103,8 @@ impl Case {
         let loads = loads(&c, &raw.loads, &raw.boundaries)?;
         let mesh = mesh(&c, &raw.mesh)?;
         let solver = solver(&c, &raw.solver, &material)?;
-        let propagation = propagation(&c, &raw.propagation, &mesh, &cohesive)?;
+        let propagation = propagation(&c, &raw.propagation, &mesh, &cohesive, &material)?;
+        let mesh = refine_for_rings(mesh, &raw.propagation, &propagation);
         Ok(Case {
             source: path.to_path_buf(),
             name: raw.name,
@@ -506,6 +507,7 @@ fn propagation(
     p: &PropagationFile,
     mesh: &MeshSizes,
     cohesive: &CohesiveLaw,
+    material: &Material,
 ) -> Result<Propagation> {
     let size_tip = mesh.size_tip;
     let increment_length = c.positive(
@@ -519,7 +521,26 @@ fn propagation(
             format!("expected degrees in (0, 90), found {theta_range}"),
         ));
     }
-    let ring_radii = ring_radii(c, p, size_tip)?;
+    let critical_distance = c.positive(
+        "propagation.critical_distance",
+        p.critical_distance
+            .unwrap_or_else(|| default_critical_distance(material, cohesive)),
+    )?;
+    let ring_radii = match &p.ring_fractions {
+        Some(f) => ring_fractions(c, p, f, critical_distance)?,
+        None => ring_radii(c, p, size_tip)?,
+    };
+    let criterion = p.criterion.unwrap_or(Criterion::Mean);
+    if criterion.is_k_based() && material.model != MaterialModel::LinearElastic {
+        return Err(c.err(
+            "propagation.criterion",
+            format!(
+                "`{}` takes the angle from the small-strain interaction integral; a \
+                 neo-Hookean body needs a ring criterion (`mean`, `sigma_norm` or `sed`)",
+                criterion.name()
+            ),
+        ));
+    }
     let angle_step = p.angle_step.unwrap_or(0.5);
     if !(angle_step > 0.0 && angle_step <= 10.0) {
         return Err(c.err(
@@ -534,7 +555,7 @@ fn propagation(
     )?;
     Ok(Propagation {
         increment_length,
-        criterion: p.criterion.unwrap_or(Criterion::Mean),
+        criterion,
         theta_range_rad: theta_range.to_radians(),
         ring_radii,
         angle_step_rad: angle_step.to_radians(),
@@ -547,7 +568,82 @@ fn propagation(
         // beam; on the gelatin they scatter the path by 0.11-0.17 mm between equally fine
         // meshes (0.002-0.008 mm on the equilibrium state).
         direction_state: p.direction_state.unwrap_or_default(),
+        critical_distance,
+        rings_from_critical_distance: p.ring_fractions.is_some(),
+        ring_rule: p.ring_rule.unwrap_or_default(),
     })
+}
+
+/// The default critical distance \[m\] (`propagation.critical_distance`): the point-method
+/// critical distance r_c = (1 / 2 pi) (K_Ic / sigma_max)^2 with K_Ic^2 = E' G_c,
+/// E' = E / (1 - nu^2) (plane strain; Taylor 2007, eq. 2.6), from the material and the
+/// cohesive law.
+pub fn default_critical_distance(material: &Material, cohesive: &CohesiveLaw) -> f64 {
+    let nu = material.poisson_ratio;
+    let e_prime = material.young_modulus / (1.0 - nu * nu);
+    e_prime * cohesive.fracture_energy
+        / (2.0 * std::f64::consts::PI * cohesive.strength * cohesive.strength)
+}
+
+/// Reads `propagation.ring_fractions` (each > 0, strictly increasing, at least one; not
+/// with `ring_radii`) and the critical distance r_c \[m\]; produces the ring radii
+/// fraction x r_c \[m\].
+fn ring_fractions(
+    c: &Checker,
+    p: &PropagationFile,
+    fractions: &[f64],
+    r_c: f64,
+) -> Result<Vec<f64>> {
+    if p.ring_radii.is_some() {
+        return Err(c.err(
+            "propagation.ring_fractions",
+            "give the rings either as `ring_radii` [m] or as `ring_fractions` of \
+             `critical_distance`, not both",
+        ));
+    }
+    if fractions.is_empty() {
+        return Err(c.err(
+            "propagation.ring_fractions",
+            "expected at least one fraction",
+        ));
+    }
+    for (i, f) in fractions.iter().enumerate() {
+        c.positive(&format!("propagation.ring_fractions[{i}]"), *f)?;
+        if i > 0 && *f <= fractions[i - 1] {
+            return Err(c.err(
+                "propagation.ring_fractions",
+                "expected strictly increasing fractions",
+            ));
+        }
+    }
+    Ok(fractions.iter().map(|f| f * r_c).collect())
+}
+
+/// Tip sizes the innermost direction ring should span \[-\]: closer rings cut the first
+/// elements around the tip, where linear triangles scatter the ring angles (rings of 1-3 tip
+/// sizes: SED minima up to 27 deg off per ring, `tests/sif_ring_direction.rs`; from 4 tip
+/// sizes on within 2 deg of the closed forms where the K field dominates).
+pub const RING_RESOLUTION: f64 = 4.0;
+
+/// Largest refinement of the tip size that rings given as a material length may ask for
+/// \[-\]: a finer tip costs elements as 1 / h^2 near the tip; beyond it the case warns
+/// ([`crate::case::warnings`]).
+pub const RING_REFINEMENT_MAX: f64 = 4.0;
+
+/// Reads the validated mesh sizes, the raw propagation section and the validated rings;
+/// produces the mesh sizes with the tip size refined so that rings given as a material
+/// length (`ring_fractions`) span [`RING_RESOLUTION`] tip sizes, by at most
+/// [`RING_REFINEMENT_MAX`]. Rings given in metres, or already resolved, leave it as it is.
+fn refine_for_rings(mut mesh: MeshSizes, p: &PropagationFile, prop: &Propagation) -> MeshSizes {
+    if p.ring_fractions.is_none() {
+        return mesh;
+    }
+    let inner = prop.ring_radii[0];
+    let wanted = inner / RING_RESOLUTION;
+    if wanted < mesh.size_tip {
+        mesh.size_tip = wanted.max(mesh.size_tip / RING_REFINEMENT_MAX);
+    }
+    mesh
 }
 
 /// Reads `propagation.ring_radii` and the tip size; produces the radii \[m\]: at least one,

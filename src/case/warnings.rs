@@ -1,6 +1,7 @@
 //! What of a case the program cannot vouch for, known before a run starts (the loading rate
 //! is judged during the run, by the propagation loop).
 
+use super::validate::{RING_REFINEMENT_MAX, RING_RESOLUTION};
 use super::{Case, MaterialModel, Method};
 
 /// Fewest tip elements the cohesive zone may span before a run is reported as
@@ -23,6 +24,9 @@ pub const COHESIVE_ZONE_MIN_ELEMENTS: f64 = 3.0;
 ///   (the same one-off grid, trigger ring 0.1 mm): the load when the tear starts is 1.7%
 ///   above the finest run's at h = 0.07 mm (ring at 1.4 h), 3.6% at 0.14 mm (0.71 h) and
 ///   11.6% at 0.196 mm (0.51 h);
+/// - direction rings given as a material length (`ring_fractions`) that the refined tip
+///   ([`super::validate::RING_REFINEMENT_MAX`]) still does not resolve: the innermost ring
+///   spans fewer than [`super::validate::RING_RESOLUTION`] tip sizes;
 /// - a neo-Hookean case in a quasi-static mode: a small-strain approximation of a
 ///   finite-strain model (LEFM too, with the faces free);
 /// - the cohesive zone l_cz = E G_c / sigma_max^2 (method notes; Hillerborg's characteristic
@@ -50,6 +54,17 @@ pub fn case_warnings(case: &Case) -> Vec<String> {
             "propagation.trigger_radius {r_trig:.3e} m is inside the tip elements (mesh.size_tip \
              {h:.3e} m): the trigger reads the constant stress of the elements touching the tip, \
              which depends on the mesh; make the trigger radius at least the tip size"
+        ));
+    }
+    let r_ring = case.propagation.ring_radii[0];
+    if case.propagation.rings_from_critical_distance && r_ring < RING_RESOLUTION * h * 0.999 {
+        warnings.push(format!(
+            "the innermost direction ring ({r_ring:.3e} m, a fraction of \
+             propagation.critical_distance) spans {:.1} tip sizes of {h:.3e} m, fewer than \
+             {RING_RESOLUTION:.0} even with the tip refined {RING_REFINEMENT_MAX:.0}x: the ring \
+             angles scatter on the first elements around the tip; refine mesh.size_tip or \
+             take larger ring_fractions",
+            r_ring / h
         ));
     }
     if case.solver.method != Method::QuasiStatic {

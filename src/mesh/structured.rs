@@ -31,7 +31,7 @@ use std::path::PathBuf;
 use super::{BoundaryGroup, CrackPair, Mesh, NodeId};
 use crate::case::{
     BoundaryPiece, Case, CohesiveLaw, Criterion, DirectionState, Geometry, Load, Material,
-    MeshSizes, OnCut, Propagation, SolverSettings, Trigger,
+    MeshSizes, OnCut, Propagation, RingRule, SolverSettings, Trigger,
 };
 
 /// What to generate.
@@ -262,6 +262,9 @@ pub fn rectangle_case(
             max_increments: 200,
             on_cut: OnCut::RunUntilFailed,
             direction_state: DirectionState::Explicit,
+            critical_distance: 1e-3,
+            rings_from_critical_distance: false,
+            ring_rule: RingRule::Largest,
         },
     }
 }

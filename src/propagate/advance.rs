@@ -1,7 +1,7 @@
 //! The advance step: one new segment of length da per triggered tip.
 
 use super::history::{load_point, static_load_force};
-use super::records::{IncrementRecord, TipEnd};
+use super::records::{CriterionAngles, IncrementRecord, TipEnd};
 use super::{Advanced, Event, Run};
 use crate::case::{dist, Case, CrackEnd, Geometry, Point};
 use crate::error::Result;
@@ -84,6 +84,10 @@ impl Run<'_> {
                 trigger_value: value,
                 fallback: d.fallback.clone(),
                 cut: step.cut,
+                rings: d.rings.clone(),
+                k: d.k,
+                k_note: d.k_note.clone(),
+                criteria: CriterionAngles::of(d),
             };
             self.report(&Event::Increment {
                 count: self.rec.summary.increments,

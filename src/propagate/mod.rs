@@ -65,8 +65,8 @@ pub use self::advance::{advance_tip, TipStep, CUT_MARGIN};
 pub use self::explicit::{approach_ratio, QUASI_STATIC_LIMIT};
 pub use self::history::BALANCE_FLOOR;
 pub use self::records::{
-    EquilibriumStats, IncrementRecord, PathCrack, PathFile, RemeshRecord, RunStatus, RunSummary,
-    SecantStats, StaticStartRecord, TipEnd, WallTime,
+    CriterionAngles, EquilibriumStats, IncrementRecord, PathCrack, PathFile, RemeshRecord,
+    RunStatus, RunSummary, SecantStats, StaticStartRecord, TipEnd, WallTime,
 };
 pub use self::trigger::CHECK_EVERY;
 pub use crate::case::warnings::{case_warnings, COHESIVE_ZONE_MIN_ELEMENTS};

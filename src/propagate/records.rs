@@ -4,9 +4,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::case::{Case, Method, Point};
+use crate::case::{Case, Criterion, Method, Point};
 use crate::solve::explicit::Energies;
 use crate::solve::newton::NewtonReport;
+use crate::tip::criterion::Direction;
+use crate::tip::kink::TipK;
+use crate::tip::rings::RingReport;
 
 /// One increment of one tip, as written in `path.json`.
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -44,6 +47,63 @@ pub struct IncrementRecord {
     pub fallback: Option<String>,
     /// The segment reached a free boundary: the body is cut there.
     pub cut: bool,
+    /// Per ring: its radius and what the robust rule made of its extrema (kept, rejected,
+    /// why; [`crate::tip::rings`]). Empty in files written before it existed.
+    #[serde(default)]
+    pub rings: Vec<RingReport>,
+    /// K_I, K_II, T at the tip and every K-based criterion's angle, whatever the criterion
+    /// in use ([`crate::tip::kink`]); null where the state allows none (`k_note` says why).
+    #[serde(default)]
+    pub k: Option<TipK>,
+    /// Why `k` is null.
+    #[serde(default)]
+    pub k_note: Option<String>,
+    /// Every criterion's angle at this increment \[deg\] (null where it has none), so that
+    /// one run compares them all.
+    #[serde(default)]
+    pub criteria: CriterionAngles,
+}
+
+/// Every criterion's angle at one increment \[deg\]: the rings' (on the kept extrema) and
+/// the K-based ones (`path.json`, `criteria`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize, Serialize)]
+pub struct CriterionAngles {
+    pub mean: Option<f64>,
+    pub sigma_norm: Option<f64>,
+    pub sed: Option<f64>,
+    pub mts: Option<f64>,
+    pub gmts: Option<f64>,
+    pub k_sed: Option<f64>,
+    pub g_max: Option<f64>,
+}
+
+impl CriterionAngles {
+    /// The angles of the direction `d`.
+    pub fn of(d: &Direction) -> CriterionAngles {
+        let k = d.k.map(|k| k.angles);
+        CriterionAngles {
+            mean: d.rings_mean_deg,
+            sigma_norm: d.rings_sigma_norm_deg,
+            sed: d.rings_sed_deg,
+            mts: k.map(|a| a.mts_deg),
+            gmts: k.and_then(|a| a.gmts_deg),
+            k_sed: k.map(|a| a.k_sed_deg),
+            g_max: k.map(|a| a.g_max_deg),
+        }
+    }
+
+    /// The angle of `criterion` \[deg\].
+    pub fn get(&self, criterion: Criterion) -> Option<f64> {
+        match criterion {
+            Criterion::Mean => self.mean,
+            Criterion::SigmaNorm => self.sigma_norm,
+            Criterion::Sed => self.sed,
+            Criterion::Mts => self.mts,
+            Criterion::Gmts => self.gmts,
+            Criterion::KSed => self.k_sed,
+            Criterion::GMax => self.g_max,
+        }
+    }
 }
 
 /// Which end of a crack polyline: its first point or its last.

@@ -32,19 +32,24 @@
 //! meshes). On the exact Williams field, the +-10 deg window shifts the extremum by at most
 //! 0.07 deg (MTS and SED, all mixities).
 //!
-//! - several local maxima of sigma_norm on one ring: the largest is taken;
+//! - several local maxima of sigma_norm on one ring: the largest is taken, unless others
+//!   are comparable to it; then the robust rule of [`crate::tip::rings`] picks among them
+//!   by the other rings, and rejects a ring that disagrees with the others;
 //! - local minima of SED are admissible only where sigma_norm > 0 at the sample (the radial
 //!   plane is in tension and can open). This is the sampled form of the closed-form rule
 //!   "the SED minimum on the side opposite the sign of K_II"
 //!   ([`crate::tip::lefm::min_sed_angle`]): the
 //!   second (spurious) SED minimum of the Williams field always lies where sigma_norm < 0
-//!   (checked for K_II/K_I from 0 to infinity). Among admissible minima the smallest is taken;
+//!   (checked for K_II/K_I from 0 to infinity). Among admissible minima the smallest is
+//!   taken, with the same robust rule;
 //! - a ring without an (admissible) extremum contributes nothing to the set.
 //!
-//! theta_P is the mean of the set (paper eq. 5): sigma_norm maxima and SED minima together
-//! ([`Criterion::Mean`]; if only one kind was found, the mean of that kind), or one kind only
-//! ([`Criterion::SigmaNorm`], [`Criterion::Sed`]). If the set is empty, theta_P = 0
-//! (straight ahead) and [`Direction::fallback`] says why.
+//! theta_P is the mean of the kept set (paper eq. 5): sigma_norm maxima and SED minima
+//! together ([`Criterion::Mean`]; if only one kind was found, the mean of that kind), or one
+//! kind only ([`Criterion::SigmaNorm`], [`Criterion::Sed`]); the K-based criteria
+//! ([`crate::tip::kink`]) record this mean of both kinds and take their own angle. If the
+//! set is empty, theta_P = 0 (straight ahead) and [`Direction::fallback`] says why. Every
+//! ring's verdict (kept, rejected, why) is in [`Direction::rings`].
 //!
 //! # Finite strain
 //! The direction is taken in the reference configuration, where the mesh lives: the rings
@@ -64,12 +69,14 @@
 
 use serde::Serialize;
 
-use crate::case::{Criterion, Propagation};
+use crate::case::{Criterion, Propagation, RingRule};
 use crate::fem::material::Lame;
 use crate::fem::values::{linear_element_value, N_COMP};
 use crate::mesh::locate::triangle_coords;
 use crate::mesh::Mesh;
+use crate::tip::kink::TipK;
 use crate::tip::recovery::{solve3, RecoveredField, Recovery};
+use crate::tip::rings::{self, RingExtrema, RingPick, RingReport};
 
 /// Anything that gives `[s_xx, s_yy, s_xy, W]` at a point, `None` outside the body.
 pub trait FieldSampler {
@@ -105,6 +112,19 @@ pub struct Direction {
     pub fallback: Option<String>,
     /// Number of ring samples outside the body (all rings).
     pub samples_outside: usize,
+    /// Per ring: the verdict of the robust rule on its extrema ([`crate::tip::rings`]).
+    pub rings: Vec<RingReport>,
+    /// The ring criteria's angles on the kept extrema \[deg\]: the mean of both kinds, of
+    /// the sigma_norm maxima, of the SED minima; `None` where the set is empty.
+    pub rings_mean_deg: Option<f64>,
+    pub rings_sigma_norm_deg: Option<f64>,
+    pub rings_sed_deg: Option<f64>,
+    /// The K's, T and the K-based angles at the tip, where the state allows them (small
+    /// strain, a domain clear of the boundary; [`crate::tip::kink`]); set by the direction
+    /// step, not by the ring criterion.
+    pub k: Option<TipK>,
+    /// Why `k` is missing, when it is.
+    pub k_note: Option<String>,
 }
 
 impl Direction {
@@ -132,6 +152,8 @@ pub struct DirectionSettings {
     pub angle_step_rad: f64,
     /// Which extrema make the set theta_P is the mean of.
     pub criterion: Criterion,
+    /// How each ring's extremum is picked and which rings are kept ([`crate::tip::rings`]).
+    pub ring_rule: RingRule,
 }
 
 impl DirectionSettings {
@@ -143,6 +165,7 @@ impl DirectionSettings {
             theta_range_rad: propagation.theta_range_rad,
             angle_step_rad: propagation.angle_step_rad,
             criterion: propagation.criterion,
+            ring_rule: propagation.ring_rule,
         }
     }
 
@@ -270,6 +293,29 @@ fn local_maxima(v: &[Option<f64>], theta0: f64, dtheta: f64, w: usize, out: &mut
     }
 }
 
+/// One ring's extrema for the robust rule ([`crate::tip::rings`]): the refined extrema of
+/// `ext` that pass `keep`, in degrees, and the range of the ring's samples `v`.
+fn ring_extrema(
+    ext: &[Extremum],
+    v: &[Option<f64>],
+    keep: impl Fn(&Extremum) -> bool,
+) -> RingExtrema {
+    let (lo, hi) = v
+        .iter()
+        .flatten()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    RingExtrema {
+        candidates: ext
+            .iter()
+            .filter(|e| keep(e))
+            .map(|e| (e.theta.to_degrees(), e.value))
+            .collect(),
+        range: if hi > lo { hi - lo } else { 0.0 },
+    }
+}
+
 /// Choose the direction theta_P at one tip (module doc). `tip` \[m\]; `crack_dir` a unit
 /// vector along the last crack segment pointing out of the crack; the rings, the range,
 /// the step and the criterion come from `settings`.
@@ -292,7 +338,14 @@ pub fn choose_direction(
         sigma_norm_max_inner: f64::NAN,
         fallback: None,
         samples_outside: 0,
+        rings: Vec::with_capacity(settings.ring_radii.len()),
+        rings_mean_deg: None,
+        rings_sigma_norm_deg: None,
+        rings_sed_deg: None,
+        k: None,
+        k_note: None,
     };
+    let (mut norm_rings, mut sed_rings) = (Vec::new(), Vec::new());
     for (k, &r) in settings.ring_radii.iter().enumerate() {
         let outside_before = out.samples_outside;
         for j in 0..=n {
@@ -317,40 +370,58 @@ pub fn choose_direction(
         if out.samples_outside > outside_before {
             // The ring leaves the body (a free surface or a hole is nearer than r): its
             // extrema would be those of a cut ring, dominated by the surface. Not used.
-            out.theta_norm_deg.push(None);
-            out.theta_sed_deg.push(None);
+            norm_rings.push(None);
+            sed_rings.push(None);
             continue;
         }
         local_maxima(&sn, theta0, dtheta, w, &mut ext);
-        let best_norm = ext
-            .iter()
-            .copied()
-            .max_by(|a, b| a.value.total_cmp(&b.value));
-        out.theta_norm_deg
-            .push(best_norm.map(|e| e.theta.to_degrees()));
+        norm_rings.push(Some(ring_extrema(&ext, &sn, |_| true)));
         local_maxima(&neg_sed, theta0, dtheta, w, &mut ext);
-        let best_sed = ext
-            .iter()
-            .copied()
-            .filter(|e| sn[e.index].is_some_and(|s| s > 0.0))
-            .max_by(|a, b| a.value.total_cmp(&b.value));
-        out.theta_sed_deg
-            .push(best_sed.map(|e| e.theta.to_degrees()));
+        let admissible = |e: &Extremum| sn[e.index].is_some_and(|s| s > 0.0);
+        sed_rings.push(Some(ring_extrema(&ext, &neg_sed, admissible)));
     }
-    let norm: Vec<f64> = out.theta_norm_deg.iter().flatten().copied().collect();
-    let sed: Vec<f64> = out.theta_sed_deg.iter().flatten().copied().collect();
+    let rule = settings.ring_rule;
+    let (norm_picks, sed_picks) = (
+        rings::pick(&norm_rings, rule),
+        rings::pick(&sed_rings, rule),
+    );
+    out.theta_norm_deg = norm_picks.iter().map(|p| p.theta_deg).collect();
+    out.theta_sed_deg = sed_picks.iter().map(|p| p.theta_deg).collect();
+    let kept = |picks: &[RingPick]| -> Vec<f64> {
+        picks
+            .iter()
+            .filter(|p| p.kept)
+            .filter_map(|p| p.theta_deg)
+            .collect()
+    };
+    let (norm, sed) = (kept(&norm_picks), kept(&sed_picks));
+    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    let both: Vec<f64> = norm.iter().chain(sed.iter()).copied().collect();
+    out.rings_mean_deg = mean(&both);
+    out.rings_sigma_norm_deg = mean(&norm);
+    out.rings_sed_deg = mean(&sed);
+    out.rings = settings
+        .ring_radii
+        .iter()
+        .zip(norm_picks.into_iter().zip(sed_picks))
+        .map(|(&radius_m, (sigma_norm, sed))| RingReport {
+            radius_m,
+            sigma_norm,
+            sed,
+        })
+        .collect();
     let set: Vec<f64> = match settings.criterion {
-        Criterion::Mean => norm.iter().chain(sed.iter()).copied().collect(),
         Criterion::SigmaNorm => norm,
         Criterion::Sed => sed,
+        // The K-based criteria take their angle from the K's ([`crate::tip::kink`]); the
+        // rings' mean is recorded beside it.
+        _ => both,
     };
     if set.is_empty() {
         let what = match settings.criterion {
-            Criterion::Mean => {
-                "no local maximum of sigma_norm and no admissible local minimum of SED"
-            }
             Criterion::SigmaNorm => "no local maximum of sigma_norm",
             Criterion::Sed => "no admissible local minimum of SED (sigma_norm > 0)",
+            _ => "no local maximum of sigma_norm and no admissible local minimum of SED",
         };
         let radii: Vec<String> = settings
             .ring_radii
@@ -444,7 +515,7 @@ impl FieldSampler for TipPatch<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::{DirectionState, OnCut, Propagation, Trigger};
+    use crate::case::{DirectionState, OnCut, Propagation, RingRule, Trigger};
 
     fn settings(criterion: Criterion, range_deg: f64) -> DirectionSettings {
         DirectionSettings {
@@ -452,6 +523,7 @@ mod tests {
             theta_range_rad: range_deg.to_radians(),
             ring_radii: vec![1.0, 2.0],
             angle_step_rad: 0.5f64.to_radians(),
+            ring_rule: RingRule::Largest,
         }
     }
 
@@ -468,6 +540,9 @@ mod tests {
             max_increments: 10,
             on_cut: OnCut::Stop,
             direction_state: DirectionState::Explicit,
+            critical_distance: 1e-3,
+            rings_from_critical_distance: false,
+            ring_rule: RingRule::Largest,
         };
         let d = DirectionSettings::new(&p);
         assert_eq!(d.ring_radii, vec![1.0, 2.0]);

@@ -13,11 +13,7 @@ use super::Sweep;
 
 /// The criterion as the case file spells it.
 pub fn criterion_name(c: Criterion) -> &'static str {
-    match c {
-        Criterion::Mean => "mean",
-        Criterion::SigmaNorm => "sigma_norm",
-        Criterion::Sed => "sed",
-    }
+    c.name()
 }
 
 fn opt(v: Option<f64>) -> String {
