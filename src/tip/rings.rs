@@ -14,8 +14,10 @@
 //!    value is within [`COMPARABLE_FRACTION`] of the ring's value range (largest minus
 //!    smallest sample) of the best. A ring with more than one comparable extremum is
 //!    *ambiguous*: which of them is "the" extremum is decided by the other rings.
-//! 2. *Reference angle.* The median of the best extrema of the unambiguous rings (of all
-//!    rings' best extrema if every ring is ambiguous).
+//! 2. *Reference angle.* The median of every ring's best extremum (a majority of the
+//!    rings decides; measured: with the unambiguous rings only, one corrupted ring that
+//!    happened to be the only unambiguous one set the reference 31 deg off,
+//!    `tests/direction_robust_rings.rs`).
 //! 3. *Pick.* An unambiguous ring takes its extremum; an ambiguous ring the comparable one
 //!    nearest the reference (reason: "several comparable extrema").
 //! 4. *Consistency.* With three rings or more, the median of the picks is taken again, and
@@ -148,17 +150,12 @@ fn largest(r: &Option<RingExtrema>) -> RingPick {
 fn robust(rings: &[Option<RingExtrema>]) -> Vec<RingPick> {
     let comps: Vec<Option<Vec<(f64, f64)>>> =
         rings.iter().map(|r| r.as_ref().map(comparable)).collect();
-    let best = |c: &Vec<(f64, f64)>| c.first().map(|e| e.0);
-    let mut clear: Vec<f64> = comps
+    let mut bests: Vec<f64> = comps
         .iter()
         .flatten()
-        .filter(|c| c.len() == 1)
-        .filter_map(best)
+        .filter_map(|c| c.first().map(|e| e.0))
         .collect();
-    if clear.is_empty() {
-        clear = comps.iter().flatten().filter_map(best).collect();
-    }
-    let reference = (!clear.is_empty()).then(|| median(&mut clear));
+    let reference = (!bests.is_empty()).then(|| median(&mut bests));
     let mut out: Vec<RingPick> = rings
         .iter()
         .zip(&comps)
