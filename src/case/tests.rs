@@ -147,3 +147,50 @@ fn static_start_is_refused_for_a_neo_hookean_body() {
     let msg = parse(&text).expect_err("refused").to_string();
     assert!(msg.contains("solver.static_start"), "{msg}");
 }
+
+#[test]
+fn direction_fields_default_to_the_paper_and_rings_can_be_a_material_length() {
+    let c = parse(MINIMAL).unwrap();
+    assert_eq!(c.propagation.ring_rule, RingRule::Largest);
+    assert!(!c.propagation.rings_from_critical_distance);
+    // r_c = E' G_c / (2 pi sigma^2): 1e9 / 0.91 * 100 / (2 pi 1e12) = 1.7490e-5 m.
+    let r_c = 1e9 / (1.0 - 0.09) * 100.0 / (2.0 * std::f64::consts::PI * 1e12);
+    assert!((c.propagation.critical_distance / r_c - 1.0).abs() < 1e-12);
+    let with = |extra: &str| {
+        MINIMAL.replace(
+            "\"mesh\":",
+            &format!("\"propagation\": {{{extra}}}, \"mesh\":"),
+        )
+    };
+    // Rings of 0.5-1 r_c = 0.04 m: the 0.01 m tip is refined to 0.02 / 4 = 0.005 m.
+    let c = parse(&with(
+        r#""critical_distance": 0.04, "ring_fractions": [0.5, 1.0], "ring_rule": "robust""#,
+    ))
+    .unwrap();
+    assert_eq!(c.propagation.ring_radii, vec![0.02, 0.04]);
+    assert_eq!(c.propagation.ring_rule, RingRule::Robust);
+    assert!((c.mesh.size_tip - 0.005).abs() < 1e-15);
+    // Refinement stops at 4x; the case then warns.
+    let c = parse(&with(
+        r#""critical_distance": 0.04, "ring_fractions": [0.1]"#,
+    ))
+    .unwrap();
+    assert!((c.mesh.size_tip - 0.0025).abs() < 1e-15);
+    let w = warnings::case_warnings(&c).join("\n");
+    assert!(w.contains("innermost direction ring"), "{w}");
+    let e = parse(&with(r#""ring_fractions": [0.5], "ring_radii": [0.04]"#))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("propagation.ring_fractions"), "{e}");
+    let e = parse(&with(r#""ring_fractions": [0.5, 0.5]"#))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("strictly increasing"), "{e}");
+    let e = parse(&MINIMAL.replace("linear_elastic", "neo_hookean").replace(
+        "\"mesh\":",
+        "\"propagation\": {\"criterion\": \"mts\"}, \"mesh\":",
+    ))
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("propagation.criterion"), "{e}");
+}
