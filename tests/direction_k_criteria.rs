@@ -30,6 +30,8 @@
 
 mod support;
 
+use support::block::block_text;
+use support::read_json;
 use support::sif::{inclined_crack_plate, inclined_sizes, lame, solve_tension, NU};
 use tearpath::fem::material::Lame;
 use tearpath::tip::kink::{g_max_angle, TipK};
@@ -90,4 +92,57 @@ fn k_based_kink_angles_of_the_inclined_crack_match_the_closed_forms() {
     }
     println!("worst K-based angle error: {worst:.3} deg");
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn mts_criterion_grows_the_symmetric_block_straight_and_records_every_angle() {
+    let text = block_text(
+        0.005,
+        r#"{"end_time": 4e-3, "method": "quasi_static"}"#,
+        r#", "criterion": "mts""#,
+    );
+    let case = support::block::load(&text);
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("run");
+    tearpath::propagate::run(&case, &dir, &Default::default()).expect("the run finishes");
+    let path = read_json(&dir.join("path.json"));
+    let incs = path["increments"].as_array().unwrap();
+    assert!(incs.len() >= 6, "{} increments", incs.len());
+    let mut worst: f64 = 0.0;
+    let mut with_k = 0;
+    for r in incs.iter().filter(|r| !r["cut"].as_bool().unwrap()) {
+        let theta = r["theta_p_deg"].as_f64().unwrap();
+        let c = &r["criteria"];
+        for name in ["mean", "sigma_norm", "sed"] {
+            assert!(c[name].is_number(), "criteria.{name} missing: {c}");
+        }
+        if r["k"].is_null() {
+            // Near the far edge no domain fits: the rings' mean is taken, and said so.
+            assert!(r["k_note"].is_string() && r["fallback"].is_string(), "{r}");
+            continue;
+        }
+        with_k += 1;
+        let (k1, k2) = (
+            r["k"]["k1"].as_f64().unwrap(),
+            r["k"]["k2"].as_f64().unwrap(),
+        );
+        let mts = c["mts"].as_f64().unwrap();
+        eprintln!(
+            "tip x = {:.2} mm: K_I {k1:.4e}, K_II {k2:.4e}, theta_P {theta:+.3} deg",
+            1e3 * r["tip"][0].as_f64().unwrap()
+        );
+        assert_eq!(theta, mts, "theta_P is the MTS angle");
+        for name in ["gmts", "k_sed", "g_max"] {
+            assert!(c[name].is_number(), "criteria.{name} missing: {c}");
+        }
+        assert!(k2.abs() < 0.02 * k1, "K_II {k2} against K_I {k1}");
+        worst = worst.max(theta.abs());
+    }
+    eprintln!("mts block: worst |theta_P| = {worst:.3} deg over {with_k} increments with K");
+    assert!(with_k >= 4, "{with_k} increments with K");
+    // 2 deg, the tolerance of issue 16 against the closed form (here 0). Measured 1.62 deg at
+    // the first increment (K_II / K_I = -1.4 % on the initial mesh), 0.73 deg at most
+    // after it: the 1-deg straightness of issue 4, which the ring criterion meets on this
+    // block (tests/quasi_static.rs), is not met by MTS from the K's at the notch.
+    assert!(worst < 2.0, "worst |theta_P| = {worst:.2} deg");
 }
