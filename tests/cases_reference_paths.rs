@@ -137,7 +137,12 @@ fn every_case_folder_is_tested_here() {
     names.sort();
     assert_eq!(
         names,
-        ["beam_mixed_mode", "gelatin_tension"],
+        // plate_hole_edge_crack: tests/topology_crack_into_hole.rs
+        [
+            "beam_mixed_mode",
+            "gelatin_tension",
+            "plate_hole_edge_crack"
+        ],
         "add a test below for every new case"
     );
 }

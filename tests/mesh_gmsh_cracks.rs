@@ -269,6 +269,7 @@ fn split_and_assert(
             .map(|&(center, radius)| Hole::Circle { center, radius })
             .collect(),
         cracks,
+        arcs: vec![],
     };
     let mesh = split_cracks(&raw, &geometry).unwrap();
     let stats = check(&mesh, &geometry, Some(s.tip)).unwrap();

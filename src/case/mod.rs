@@ -20,6 +20,7 @@ use crate::error::{Error, Result};
 
 pub mod program;
 pub mod raw;
+pub mod topology;
 pub mod validate;
 
 pub use program::{ramp_displacement, ramp_factor, ramp_time_at, ramp_velocity};
@@ -28,6 +29,7 @@ pub use raw::{
     DirectionState, GeometryFile, Hole, LoadFile, MaterialFile, MaterialModel, MeshFile, Method,
     OnCut, PropagationFile, SolverFile, TriggerFile,
 };
+pub use topology::{Arc, Turn};
 pub use validate::{check_name, NAME_MAX};
 
 /// A point in the plane \[m\].
@@ -77,6 +79,9 @@ pub struct Geometry {
     pub holes: Vec<Hole>,
     /// The cracks: the initial ones, then as grown \[m\].
     pub cracks: Vec<Crack>,
+    /// Edges of the outer polygon or of polygon holes that are circular arcs.
+    #[serde(default)]
+    pub arcs: Vec<Arc>,
 }
 
 /// Validated material.

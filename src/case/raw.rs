@@ -59,6 +59,10 @@ pub struct GeometryFile {
     pub holes: Vec<Hole>,
     /// Initial cracks \[m\], at least one. Required.
     pub cracks: Vec<CrackFile>,
+    /// Edges of the outer polygon or of polygon holes that are circular arcs. Default:
+    /// none (every edge straight).
+    #[serde(default)]
+    pub arcs: Vec<super::topology::Arc>,
 }
 
 /// A hole: a circle or a polygon.
@@ -75,7 +79,8 @@ pub enum Hole {
 #[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum CrackEnd {
-    /// The crack mouth: lies on the outer boundary, split but never grows.
+    /// The crack mouth: lies on the outer boundary, a hole, or a point of another crack
+    /// (where a grown tip ended); split but never grows.
     Mouth,
     /// A tip that may grow.
     Tip,
@@ -357,13 +362,13 @@ pub enum TriggerFile {
     Damage { threshold: f64 },
 }
 
-/// What to do when the crack reaches a free boundary or a hole.
+/// What to do when the cracks separate the body into pieces.
 #[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum OnCut {
     /// Keep solving until the last cohesive elements have failed.
     RunUntilFailed,
-    /// Stop as soon as the path reaches the boundary.
+    /// Stop as soon as the body is separated.
     Stop,
 }
 
@@ -390,7 +395,7 @@ pub struct PropagationFile {
     pub trigger_radius: Option<f64>,
     /// Maximum number of increments \[-\]. Default 200.
     pub max_increments: Option<usize>,
-    /// Behaviour when the body is cut. Default `run_until_failed`.
+    /// Behaviour when the cracks separate the body into pieces. Default `run_until_failed`.
     pub on_cut: Option<OnCut>,
     /// State the direction is taken on. Default `equilibrium`.
     pub direction_state: Option<DirectionState>,

@@ -12,12 +12,12 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::raw::{
-    BoundaryPiece, CaseFile, CohesiveFile, CrackEnd, GeometryFile, Hole, LoadFile, MaterialFile,
+    BoundaryPiece, CaseFile, CohesiveFile, GeometryFile, Hole, LoadFile, MaterialFile,
     MaterialModel, MeshFile, OnCut, PropagationFile, SolverFile, TriggerFile,
 };
 use super::{
-    signed_area, Case, CohesiveLaw, Crack, Criterion, Geometry, Load, Material, MeshSizes, Point,
-    Propagation, SolverSettings, Trigger,
+    Case, CohesiveLaw, Crack, Criterion, Geometry, Load, Material, MeshSizes, Point, Propagation,
+    SolverSettings, Trigger,
 };
 use crate::error::{Error, Result};
 
@@ -112,6 +112,7 @@ impl Case {
                 outer: raw.geometry.outer,
                 holes: raw.geometry.holes,
                 cracks,
+                arcs: raw.geometry.arcs,
             },
             boundaries: raw.boundaries,
             thickness,
@@ -142,8 +143,9 @@ fn name_and_description(c: &Checker, name: &str, description: &str) -> Result<()
 }
 
 /// Reads `geometry`; produces the initial cracks (no segment cohesive yet). The outer
-/// polygon has at least 3 finite points and is counter-clockwise; holes are well formed;
-/// there is at least one crack, each of at least 2 finite points and at most one mouth.
+/// polygon has at least 3 finite points and is counter-clockwise (its arcs counted); holes
+/// and arcs are well formed; there is at least one crack, each of at least 2 finite
+/// points (a crack may have two mouths: from the boundary into a hole, say).
 fn geometry(c: &Checker, g: &GeometryFile) -> Result<Vec<Crack>> {
     if g.outer.len() < 3 {
         return Err(c.err(
@@ -154,8 +156,10 @@ fn geometry(c: &Checker, g: &GeometryFile) -> Result<Vec<Crack>> {
     for (i, p) in g.outer.iter().enumerate() {
         c.finite_point(&format!("geometry.outer[{i}]"), *p)?;
     }
-    let area = signed_area(&g.outer);
-    if area <= 0.0 {
+    let err = |f: String, m: String| c.err(f, m);
+    super::topology::arcs(&err, g)?;
+    let area = crate::geometry::Loop::new(&g.outer, &g.arcs, None).signed_area();
+    if !(area > 0.0) {
         return Err(c.err(
             "geometry.outer",
             format!("expected a counter-clockwise polygon (positive signed area), found signed area {area:e} m^2"),
@@ -178,12 +182,6 @@ fn geometry(c: &Checker, g: &GeometryFile) -> Result<Vec<Crack>> {
         }
         for (j, p) in cr.points.iter().enumerate() {
             c.finite_point(&format!("{f}.points[{j}]"), *p)?;
-        }
-        if cr.start == CrackEnd::Mouth && cr.end == CrackEnd::Mouth {
-            return Err(c.err(
-                f,
-                "a crack with two mouths cuts the body already; expected at most one mouth",
-            ));
         }
         cracks.push(Crack {
             points: cr.points.clone(),

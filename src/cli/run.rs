@@ -67,7 +67,7 @@ impl Observer for Lines {
                 new_tip[0],
                 new_tip[1],
                 r.theta_p_deg,
-                if r.cut { "  (body cut)" } else { "" }
+                if r.cut { "  (ended on the boundary)" } else { "" }
             ),
         }
         Flow::Continue

@@ -34,11 +34,12 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 use super::boundary::{locate_mouth, locate_on_outer, outer_loop_marks};
+use super::curve::{ArcGeom, Edge, Loop};
 use super::primitives::{
     bbox_diagonal, circle_segment_distance, fmt_pt, fmt_seg, point_in_polygon,
     point_segment_distance, segment_distance,
 };
-use crate::case::{dist, BoundaryPiece, Case, Crack, CrackEnd, Geometry, Hole, Point};
+use crate::case::{dist, Arc, BoundaryPiece, Case, Crack, CrackEnd, Geometry, Hole, Point};
 use crate::error::{Error, Result};
 
 /// The tolerances of [`validate`] (see the module doc) \[m\].
@@ -88,6 +89,8 @@ pub fn reserved_name(name: &str) -> bool {
 enum Curve {
     Seg(Point, Point),
     Circle(Point, f64),
+    /// An edge of the outer loop that is a circular arc (`geometry.arcs`).
+    Arc(ArcGeom),
 }
 
 impl Curve {
@@ -95,26 +98,44 @@ impl Curve {
         match *self {
             Curve::Seg(a, b) => point_segment_distance(p, a, b),
             Curve::Circle(c, r) => (dist(p, c) - r).abs(),
+            Curve::Arc(ref arc) => arc.distance(p),
         }
     }
     fn dist_seg(&self, a: Point, b: Point) -> f64 {
         match *self {
             Curve::Seg(c, d) => segment_distance(a, b, c, d),
             Curve::Circle(c, r) => circle_segment_distance(c, r, a, b),
+            Curve::Arc(ref arc) => arc.segment_distance(a, b),
         }
     }
 }
 
-/// Boundary lines with their names for messages.
-fn boundary_curves(outer: &[Point], holes: &[Hole]) -> Vec<(Curve, String)> {
+/// Distance from an arc to any curve \[m\] (0 where they meet).
+fn arc_gap(arc: &ArcGeom, c: &Curve) -> f64 {
+    match *c {
+        Curve::Seg(p, q) => arc.segment_distance(p, q),
+        Curve::Circle(o, r) => arc.arc_distance(&ArcGeom::circle(o, r)),
+        Curve::Arc(ref other) => arc.arc_distance(other),
+    }
+}
+
+/// Boundary lines with their names for messages; the outer edges that are `arcs` as arcs.
+fn boundary_curves(outer: &[Point], arcs: &[Arc], holes: &[Hole]) -> Vec<(Curve, String)> {
     let mut v = Vec::new();
     let n = outer.len();
+    let edges = Loop::new(outer, arcs, None).edges;
     for i in 0..n {
         let (a, b) = (outer[i], outer[(i + 1) % n]);
-        v.push((
-            Curve::Seg(a, b),
-            format!("outer edge {i} {}", fmt_seg(a, b)),
-        ));
+        v.push(match edges[i] {
+            Edge::Arc(arc) => (
+                Curve::Arc(arc),
+                format!("outer edge {i} (an arc) {}", fmt_seg(a, b)),
+            ),
+            Edge::Line(..) => (
+                Curve::Seg(a, b),
+                format!("outer edge {i} {}", fmt_seg(a, b)),
+            ),
+        });
     }
     for (h, hole) in holes.iter().enumerate() {
         v.extend(hole_curves(h, hole));
@@ -183,8 +204,9 @@ impl Report {
 
 /// Check the geometry a case will be meshed with; see [`validate_parts`].
 pub fn validate(case: &Case, geometry: &Geometry) -> Result<()> {
-    validate_parts(
+    validate_parts_with_arcs(
         &geometry.outer,
+        &geometry.arcs,
         &geometry.holes,
         &geometry.cracks,
         &case.boundaries,
@@ -210,9 +232,25 @@ pub fn validate(case: &Case, geometry: &Geometry) -> Result<()> {
 /// - points inserted into the outer loop (mouths, point pieces, edge_part ends) are either
 ///   merged (closer than `on_boundary`) or at least `min_segment` apart.
 ///
-/// A crack with two mouths (the body cut through, after growth) is accepted.
+/// A crack with two mouths (after growth: across the body, or from the boundary into a
+/// hole) is accepted.
 pub fn validate_parts(
     outer: &[Point],
+    holes: &[Hole],
+    cracks: &[Crack],
+    boundaries: &BTreeMap<String, BoundaryPiece>,
+    size_tip: f64,
+) -> Result<()> {
+    validate_parts_with_arcs(outer, &[], holes, cracks, boundaries, size_tip)
+}
+
+/// [`validate_parts`] for an outer loop some of whose edges are circular `arcs`: the
+/// cracks keep clear of the arcs themselves and lie inside the loop they bound; and
+/// ([`check_arcs`]) both ends of every arc lie on its circle and nothing is inserted into
+/// an arc edge (mouths, point pieces and edge_part ends on arcs are not supported yet).
+pub fn validate_parts_with_arcs(
+    outer: &[Point],
+    arcs: &[Arc],
     holes: &[Hole],
     cracks: &[Crack],
     boundaries: &BTreeMap<String, BoundaryPiece>,
@@ -243,7 +281,8 @@ pub fn validate_parts(
     let tol = Tolerances::for_body(outer, size_tip);
     let mut rep = Report { msgs: Vec::new() };
     check_polygon(outer, "outer polygon", &tol, &mut rep);
-    check_holes(outer, holes, &tol, &mut rep);
+    check_arcs(outer, arcs, holes, cracks, boundaries, &tol, &mut rep);
+    check_holes(outer, arcs, holes, &tol, &mut rep);
     check_boundaries(outer, holes, boundaries, &tol, &mut rep);
     // structural problems of the cracks make the geometric tests meaningless
     let mut structural = false;
@@ -264,7 +303,7 @@ pub fn validate_parts(
         }
     }
     if !structural {
-        check_cracks(outer, holes, cracks, &tol, &mut rep);
+        check_cracks(outer, arcs, holes, cracks, &tol, &mut rep);
         check_loop_spacing(outer, holes, cracks, boundaries, &tol, &mut rep);
     }
     rep.finish()
@@ -318,8 +357,8 @@ fn check_polygon(poly: &[Point], what: &str, tol: &Tolerances, rep: &mut Report)
 /// Every hole is a simple polygon (>= 3 points) or a circle of positive radius, inside the
 /// outer polygon, clear of it, and apart from the holes before it. Reads the polygons and
 /// `tol`; writes the violations into `rep`.
-fn check_holes(outer: &[Point], holes: &[Hole], tol: &Tolerances, rep: &mut Report) {
-    let outer_curves = boundary_curves(outer, &[]);
+fn check_holes(outer: &[Point], arcs: &[Arc], holes: &[Hole], tol: &Tolerances, rep: &mut Report) {
+    let outer_curves = boundary_curves(outer, arcs, &[]);
     for (h, hole) in holes.iter().enumerate() {
         match hole {
             Hole::Polygon { points } => {
@@ -364,6 +403,10 @@ fn check_holes(outer: &[Point], holes: &[Hole], tol: &Tolerances, rep: &mut Repo
                         circle_segment_distance(c, r, *a, *b)
                     }
                     (Curve::Circle(..), Curve::Circle(..)) => f64::INFINITY,
+                    (Curve::Circle(c, r), Curve::Arc(arc)) => {
+                        ArcGeom::circle(c, r).arc_distance(arc)
+                    }
+                    (Curve::Arc(arc), c) => arc_gap(&arc, c),
                 };
                 if gap < tol.min_segment {
                     rep.push(format!("{name} crosses or touches {oname}"));
@@ -444,6 +487,7 @@ fn holes_overlap(a: &Hole, b: &Hole, tol: &Tolerances) -> bool {
             let gap = match (*x, *y) {
                 (Curve::Seg(p, q), c) | (c, Curve::Seg(p, q)) => c.dist_seg(p, q),
                 (Curve::Circle(..), Curve::Circle(..)) => f64::INFINITY,
+                (Curve::Arc(arc), c) | (c, Curve::Arc(arc)) => arc_gap(&arc, &c),
             };
             if gap < tol.min_segment {
                 return true;
@@ -544,14 +588,22 @@ type CrackSegment = (usize, usize, Point, Point);
 /// two points and one cohesive flag per segment (checked before).
 fn check_cracks(
     outer: &[Point],
+    arcs: &[Arc],
     holes: &[Hole],
     cracks: &[Crack],
     tol: &Tolerances,
     rep: &mut Report,
 ) {
-    let bcurves = boundary_curves(outer, holes);
+    let bcurves = boundary_curves(outer, arcs, holes);
     let segs = crack_segments(cracks);
-    check_crack_points(outer, holes, cracks, tol, rep);
+    check_crack_points(
+        &Loop::new(outer, arcs, None),
+        outer,
+        holes,
+        cracks,
+        tol,
+        rep,
+    );
     check_segments_against_boundary(cracks, &bcurves, tol, rep);
     check_segments_against_each_other(&segs, tol, rep);
     check_tip_clearance(cracks, &bcurves, &segs, tol, rep);
@@ -575,14 +627,14 @@ fn crack_segments(cracks: &[Crack]) -> Vec<CrackSegment> {
 /// within `on_boundary`, every other point strictly inside the body. Reads the scene and
 /// `tol`; writes the violations into `rep`.
 fn check_crack_points(
+    outer_loop: &Loop,
     outer: &[Point],
     holes: &[Hole],
     cracks: &[Crack],
     tol: &Tolerances,
     rep: &mut Report,
 ) {
-    let inside_body =
-        |p: Point| point_in_polygon(p, outer) && !holes.iter().any(|h| inside_hole(p, h));
+    let inside_body = |p: Point| outer_loop.contains(p) && !holes.iter().any(|h| inside_hole(p, h));
     for (c, crack) in cracks.iter().enumerate() {
         let m = crack.points.len();
         for s in 0..m - 1 {
@@ -803,6 +855,68 @@ fn check_loop_spacing(
                  boundary segment; make them coincide or move them apart",
                 tol.min_segment
             ));
+        }
+    }
+}
+
+/// The arcs of the outer loop (`geometry.arcs`): both ends of each on its circle within
+/// `on_boundary`, a radius above `min_segment`, and nothing inserted into an arc edge: no
+/// crack mouth, point piece or edge_part lies on one (not supported yet; a whole `edge`
+/// piece on an arc is). Arcs on holes are refused by the case validation. Reads the outer
+/// polygon, the arcs, the cracks and the boundary pieces; writes the violations into `rep`.
+fn check_arcs(
+    outer: &[Point],
+    arcs: &[Arc],
+    holes: &[Hole],
+    cracks: &[Crack],
+    boundaries: &BTreeMap<String, BoundaryPiece>,
+    tol: &Tolerances,
+    rep: &mut Report,
+) {
+    let n = outer.len();
+    let is_arc = |e: usize| arcs.iter().any(|a| a.hole.is_none() && a.edge == e);
+    for (k, a) in arcs.iter().enumerate() {
+        if a.hole.is_some() || a.edge >= n {
+            rep.push(format!("arc {k} is not on an edge of the outer polygon"));
+            continue;
+        }
+        let (p, q) = (outer[a.edge], outer[(a.edge + 1) % n]);
+        let (rp, rq) = (dist(p, a.center), dist(q, a.center));
+        if (rp - rq).abs() > tol.on_boundary || rp <= tol.min_segment {
+            rep.push(format!(
+                "arc {k} on outer edge {}: its ends {} and {} are {rp:e} m and {rq:e} m from the \
+                 centre {}; expected one radius (within {:e} m) above {:e} m",
+                a.edge,
+                fmt_pt(p),
+                fmt_pt(q),
+                fmt_pt(a.center),
+                tol.on_boundary,
+                tol.min_segment
+            ));
+        }
+    }
+    for m in outer_loop_marks(outer, holes, cracks, boundaries, tol.on_boundary) {
+        let len = dist(outer[m.edge], outer[(m.edge + 1) % n]);
+        let on_vertex = m.t.min(1.0 - m.t) * len <= tol.on_boundary;
+        if is_arc(m.edge) && !on_vertex {
+            rep.push(format!(
+                "{} {} lies on outer edge {}, an arc: mouths, point pieces and edge_part ends on \
+                 arcs are not supported yet (put it on a vertex or a straight edge)",
+                m.kind,
+                fmt_pt(m.at),
+                m.edge
+            ));
+        }
+    }
+    for (name, piece) in boundaries {
+        if let BoundaryPiece::EdgePart { edge, .. } = piece {
+            if is_arc(*edge) {
+                rep.push(format!(
+                    "boundary `{}` is an edge_part of outer edge {edge}, an arc: not supported \
+                     yet (use the whole edge)",
+                    name.escape_debug()
+                ));
+            }
         }
     }
 }

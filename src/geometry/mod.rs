@@ -7,23 +7,30 @@
 //!   ([`bbox_diagonal`], [`smaller_side`]), the message format of a point ([`fmt_pt`]);
 //! - [`boundary`]: the nearest spot of the outer polygon or a hole ([`locate_mouth`]), its
 //!   point, the first crossing of an increment with the boundary ([`first_boundary_hit`]);
+//! - [`curve`]: edges of the outline that are straight or circular arcs ([`Loop`]);
+//! - [`topology`]: what each crack mouth lies on ([`end_touch`]) and into how many pieces
+//!   the cracks cut the body ([`pieces`]);
 //! - [`checks`]: [`validate`] and its tolerances, and the one rule for reserved boundary
 //!   names ([`reserved_name`]).
 
 pub mod boundary;
 pub mod checks;
+pub mod curve;
 pub mod primitives;
+pub mod topology;
 
 pub use boundary::{
     first_boundary_hit, locate_mouth, locate_on_hole, locate_on_outer, outer_loop_marks,
     spot_point, BoundaryHit, HoleSpot, LoopMark, LoopMarkKind, MouthSpot,
 };
 pub use checks::{reserved_name, validate, validate_parts, Tolerances};
+pub use curve::{hole_loop, ArcGeom, Edge, Loop};
 pub use primitives::{
     bbox_diagonal, circle_polygon, circle_segment_distance, cross, cross_vec, fmt_pt, fmt_seg,
     point_in_polygon, point_segment_distance, project_on_segment, segment_distance,
     segments_intersect, smaller_side, sub, triangle_centroid,
 };
+pub use topology::{end_touch, mouths, pieces, Touch};
 
 /// Scenes and helpers shared by the unit tests of the geometry modules.
 #[cfg(test)]

@@ -94,7 +94,16 @@ fn on_geometric_boundary(g: &Geometry, p: Point, q: Point, tol: f64) -> bool {
             point_segment_distance(p, a, b) <= tol && point_segment_distance(q, a, b) <= tol
         })
     };
-    if on_poly(&g.outer) {
+    if g.arcs.is_empty() && on_poly(&g.outer) {
+        return true;
+    }
+    let outer = crate::geometry::Loop::outer(g);
+    if !g.arcs.is_empty()
+        && outer
+            .edges
+            .iter()
+            .any(|e| e.distance(p) <= tol && e.distance(q) <= tol)
+    {
         return true;
     }
     g.holes.iter().any(|h| match h {
@@ -310,6 +319,17 @@ fn check_area(geometry: &Geometry, area: f64, max_edge: f64) -> Result<()> {
     let poly_area = |p: &[Point]| signed_area(p).abs();
     let mut expected = poly_area(&geometry.outer);
     let mut slack = 1e-9 * expected;
+    if !geometry.arcs.is_empty() {
+        // the arcs' segments, and their chords' deficit r^2 |sweep| theta^2 / 12 as for a circle
+        expected = crate::geometry::Loop::outer(geometry).signed_area().abs();
+        slack = 1e-9 * expected;
+        for e in &crate::geometry::Loop::outer(geometry).edges {
+            if let crate::geometry::Edge::Arc(a) = e {
+                let theta = (max_edge / a.radius).min(6f64.sqrt());
+                slack += a.radius * a.radius * a.sweep.abs() * theta * theta / 12.0 * 1.05;
+            }
+        }
+    }
     for h in &geometry.holes {
         match h {
             Hole::Circle { radius, .. } => {

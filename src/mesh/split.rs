@@ -300,7 +300,7 @@ fn fan_walk(raw: &RawMesh, fans: &Fans, edges: &[CrackEdge]) -> Result<Surgery> 
 }
 
 /// The root of `i` in the union-find forest `p` (with path halving).
-fn root(p: &mut [usize], mut i: usize) -> usize {
+pub(crate) fn root(p: &mut [usize], mut i: usize) -> usize {
     while p[i] != i {
         p[i] = p[p[i]];
         i = p[i];

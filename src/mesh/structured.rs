@@ -234,6 +234,7 @@ pub fn rectangle_case(
             outer: vec![[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]],
             holes: Vec::new(),
             cracks: Vec::new(),
+            arcs: Vec::new(),
         },
         boundaries,
         thickness,

@@ -744,6 +744,7 @@ mod tests {
             outer: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
             holes: vec![],
             cracks: vec![],
+            arcs: vec![],
         };
         let path = vec![(
             "p".to_string(),
@@ -755,6 +756,7 @@ mod tests {
             outer: vec![[-1e308, 0.0], [1e308, 0.0], [1e308, 1e308], [-1e308, 1e308]],
             holes: vec![],
             cracks: vec![],
+            arcs: vec![],
         };
         finite_with_note(&paths_svg(&huge, &[], 800.0));
         let c = Chart {

@@ -61,7 +61,6 @@ impl Run<'_> {
                     crack.start = CrackEnd::Mouth;
                 }
             }
-            self.carry.cut |= step.cut;
             self.rec.summary.increments += 1;
             let rec = IncrementRecord {
                 iteration: k,
@@ -92,6 +91,8 @@ impl Run<'_> {
             });
             self.rec.path.increments.push(rec);
         }
+        // cut means separated: a tip that ended on a hole leaves the body in one piece
+        self.carry.cut = geometry::pieces(&self.geometry) > 1;
         self.write_path()?;
         Ok(Advanced::Geometry(shifts))
     }
@@ -102,14 +103,15 @@ impl Run<'_> {
 pub struct TipStep {
     /// New end point of the crack \[m\].
     pub point: Point,
-    /// The segment ends on a free boundary or a hole.
+    /// The segment ends on a free boundary or a hole (the end becomes a mouth; whether the
+    /// body is separated is [`geometry::pieces`]'s).
     pub cut: bool,
 }
 
 /// A new segment from the tip of `crack` (its last point if `at_end`, else its first) in the
 /// absolute direction `heading` \[rad\], of length da. If it would reach or pass the outer
 /// boundary or a hole, or end closer than [`CUT_MARGIN`] x size_tip to one, it ends on that
-/// boundary instead: the body is cut there. Meeting another crack (or this crack's own
+/// boundary instead, and the end becomes a mouth. Meeting another crack (or this crack's own
 /// earlier segments) is an error: merging cracks is not supported.
 pub fn advance_tip(
     case: &Case,

@@ -48,8 +48,9 @@ mod write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::case::{Case, Geometry, Method, OnCut};
+use crate::case::{Case, CrackEnd, Geometry, Method, OnCut};
 use crate::error::{Error, Result, Stage};
+use crate::geometry;
 use crate::mesh::gmsh;
 use crate::mesh::iteration::{self, Meshed};
 use crate::mesh::Mesh;
@@ -132,8 +133,12 @@ pub struct RunOptions {}
 enum Stop {
     EndOfLoad,
     MaxIncrements,
-    Cut,
+    /// The cracks separate the body into this many pieces.
+    Cut(usize),
     CutAndFailed,
+    /// Every crack end is a mouth or arrested, the body still in one piece: the mouths and
+    /// what they lie on.
+    NoTipLeft(String),
     /// The next increment would meet a crack (merging is not supported).
     WouldMerge(String),
     /// A signal asked to stop ([`crate::interrupt`]).
@@ -147,7 +152,12 @@ impl Stop {
             Stop::WouldMerge(m) => format!("stopped before merging cracks: {m}"),
             Stop::EndOfLoad => "end of the load programme".into(),
             Stop::MaxIncrements => "maximum number of increments reached".into(),
-            Stop::Cut => "the crack reached a free boundary: the body is cut".into(),
+            Stop::Cut(n) => {
+                format!("the cracks separate the body into {n} pieces: the body is cut")
+            }
+            Stop::NoTipLeft(m) => {
+                format!("no crack tip left to grow ({m}); the body is still in one piece")
+            }
             Stop::CutAndFailed => {
                 "the body is cut and the last cohesive elements have failed".into()
             }
@@ -180,7 +190,7 @@ struct Run<'a> {
 struct Carry {
     /// Static modes: the load factor of the last trigger.
     load_factor: Option<f64>,
-    /// A crack has reached a free boundary.
+    /// The cracks separate the body into pieces ([`crate::geometry::pieces`]).
     cut: bool,
     /// Displacement of the last equilibrium direction state \[m\] (taken by the advance).
     equilibrium_u: Option<Vec<f64>>,
@@ -478,7 +488,12 @@ impl Run<'_> {
                 // Mesh the cut body once more so that its final geometry is on disk.
                 self.at(Stage::Mesh(k + 1), |r| r.mesh_step(k + 1))?;
                 self.rec.summary.iterations = k + 2;
-                return Ok(Stop::Cut);
+                return Ok(Stop::Cut(geometry::pieces(&self.geometry)));
+            }
+            if let Some(mouths) = self.no_tip_left() {
+                self.at(Stage::Mesh(k + 1), |r| r.mesh_step(k + 1))?;
+                self.rec.summary.iterations = k + 2;
+                return Ok(Stop::NoTipLeft(mouths));
             }
         }
         unreachable!("the loop over iterations only ends by returning")
@@ -556,7 +571,25 @@ impl Run<'_> {
         );
     }
 
-    /// Does the run end now that a crack has reached a free boundary? With
+    /// Has every tip ended (on the boundary, a hole or a crack) or arrested, the body still
+    /// in one piece? Then nothing can grow: the mouths, said as "crack 0 end on hole 1, ...".
+    fn no_tip_left(&self) -> Option<String> {
+        let g = &self.geometry;
+        let tips = g
+            .cracks
+            .iter()
+            .any(|c| c.start == CrackEnd::Tip || c.end == CrackEnd::Tip);
+        if tips || self.carry.cut {
+            return None;
+        }
+        let said: Vec<String> = geometry::mouths(g)
+            .iter()
+            .map(|(c, end, on)| format!("crack {c} {} on {on}", ["start", "end"][*end]))
+            .collect();
+        Some(said.join(", "))
+    }
+
+    /// Does the run end now that the cracks separate the body? With
     /// `propagation.on_cut = "stop"`, and always in the static modes: there the faces are free
     /// (LEFM), so a cut body has nothing left to fail, or the pieces would hang on the
     /// cohesive springs alone (K_b singular).

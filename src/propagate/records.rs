@@ -42,8 +42,30 @@ pub struct IncrementRecord {
     pub trigger_value: f64,
     /// Why straight ahead was taken, if it was.
     pub fallback: Option<String>,
-    /// The segment reached a free boundary: the body is cut there.
+    /// The segment ended on the outer boundary or a hole (its end is now a mouth; whether
+    /// the body is separated is the summary's `pieces`).
     pub cut: bool,
+}
+
+/// A crack mouth in `summary.json`: which end of which crack, and what it lies on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+pub struct MouthRecord {
+    pub crack: usize,
+    pub end: TipEnd,
+    /// `{"kind": "outer"}`, `{"kind": "hole", "index": h}` or `{"kind": "crack", "index": c}`.
+    pub on: crate::geometry::Touch,
+}
+
+/// The mouths of `g` as [`MouthRecord`]s ([`crate::geometry::mouths`]).
+pub fn mouth_records(g: &crate::case::Geometry) -> Vec<MouthRecord> {
+    crate::geometry::mouths(g)
+        .into_iter()
+        .map(|(crack, end, on)| MouthRecord {
+            crack,
+            end: if end == 0 { TipEnd::Start } else { TipEnd::End },
+            on,
+        })
+        .collect()
 }
 
 /// Which end of a crack polyline: its first point or its last.
@@ -149,6 +171,14 @@ pub struct RunSummary {
     pub iterations: usize,
     /// Total crack length, all cracks \[m\].
     pub crack_length_m: f64,
+    /// Every crack mouth at the end and what it lies on: a tip that ended on the boundary,
+    /// a hole or another crack is listed here. Empty in summaries written before it existed.
+    #[serde(default)]
+    pub mouths: Vec<MouthRecord>,
+    /// The pieces the cracks cut the body into at the end \[-\] (1: not separated;
+    /// [`crate::geometry::pieces`]). 0 in summaries written before it existed.
+    #[serde(default)]
+    pub pieces: usize,
     /// Largest load-point reaction \[N\].
     pub peak_load_n: f64,
     /// Largest `static_load_force` over the increments \[N\] (None without equilibrium
@@ -212,6 +242,8 @@ impl RunSummary {
             increments: 0,
             iterations: 0,
             crack_length_m: 0.0,
+            mouths: Vec::new(),
+            pieces: 0,
             peak_load_n: 0.0,
             peak_static_load_n: None,
             energy_balance_error: 0.0,

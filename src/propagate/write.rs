@@ -127,6 +127,8 @@ impl Run<'_> {
             }
         }
         self.rec.summary.crack_length_m = self.geometry.cracks.iter().map(|c| c.length()).sum();
+        self.rec.summary.mouths = super::records::mouth_records(&self.geometry);
+        self.rec.summary.pieces = crate::geometry::pieces(&self.geometry);
         self.rec.summary.wall_s.total = self.rec.started.elapsed().as_secs_f64();
         self.io.history.flush()?;
         self.write_path()?;

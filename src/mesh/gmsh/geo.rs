@@ -64,7 +64,8 @@ use super::GeoText;
 use crate::case::{dist, BoundaryPiece, Case, Crack, CrackEnd, Geometry, Hole, Point};
 use crate::error::{Error, Result};
 use crate::geometry::{
-    self, locate_mouth, outer_loop_marks, HoleSpot, LoopMarkKind, MouthSpot, Tolerances,
+    self, locate_mouth, outer_loop_marks, ArcGeom, Edge, HoleSpot, Loop, LoopMarkKind, MouthSpot,
+    Tolerances,
 };
 
 mod model;
@@ -277,7 +278,15 @@ fn outer_loop<'c>(shapes: &mut Shapes, case: &'c Case, g: &Geometry, tol: f64) -
             label: m.kind.to_string(),
         });
     }
-    let (mark_tag, edges) = split_polygon(shapes, &g.outer, "outer", &marks, tol);
+    let arcs: Vec<Option<ArcGeom>> = Loop::outer(g)
+        .edges
+        .iter()
+        .map(|e| match e {
+            Edge::Arc(a) => Some(*a),
+            Edge::Line(..) => None,
+        })
+        .collect();
+    let (mark_tag, edges) = split_polygon(shapes, &g.outer, &arcs, "outer", &marks, tol);
     let mouth_tags = mark_of_mouth
         .iter()
         .map(|&(ck, m)| (ck, mark_tag[m]))
@@ -333,7 +342,8 @@ fn hole_loops(
                         mouth_mark(g, *c, *k, edge, t)
                     })
                     .collect();
-                let (tags, edges) = split_polygon(shapes, points, &format!("hole {h}"), &hm, tol);
+                let (tags, edges) =
+                    split_polygon(shapes, points, &[], &format!("hole {h}"), &hm, tol);
                 curves.push(edges.iter().flatten().map(|e| e.tag).collect());
                 tags
             }
@@ -359,12 +369,15 @@ fn hole_loops(
     HoleLoops { curves, mouth_tags }
 }
 
-/// Split the closed polygon `poly` at the marks and add its points and lines. Returns the
-/// point tag of each mark (marks closer than `tol` to a vertex or to each other share a
-/// point) and, per edge, its curves in order.
+/// Split the closed polygon `poly` at the marks and add its points and lines; an edge with
+/// an arc in `arcs` (one entry per edge, or none) is written as circle arcs instead
+/// ([`arc_edge`]; validation keeps marks off arc edges). Returns the point tag of each mark
+/// (marks closer than `tol` to a vertex or to each other share a point) and, per edge, its
+/// curves in order.
 fn split_polygon(
     b: &mut Shapes,
     poly: &[Point],
+    arcs: &[Option<ArcGeom>],
     what: &str,
     marks: &[Mark],
     tol: f64,
@@ -378,6 +391,15 @@ fn split_polygon(
     let mut mark_tag = vec![0; marks.len()];
     let mut edges = Vec::with_capacity(n);
     for i in 0..n {
+        if let Some(arc) = arcs.get(i).copied().flatten() {
+            edges.push(arc_edge(
+                b,
+                &arc,
+                [vtag(i), vtag(i + 1)],
+                &format!("{what} edge {i}"),
+            ));
+            continue;
+        }
         let (a, c) = (poly[i], poly[(i + 1) % n]);
         let len = dist(a, c);
         let mut on: Vec<usize> = (0..marks.len()).filter(|&k| marks[k].edge == i).collect();
@@ -420,6 +442,33 @@ fn split_polygon(
         edges.push(curves);
     }
     (mark_tag, edges)
+}
+
+/// The curves of an arc edge from point tag `ends[0]` to `ends[1]`: its centre point, and
+/// `Circle` pieces of at most 90 degrees (gmsh wants each below 180) through points on the
+/// arc. Reads the arc; writes the points and curves into `b`.
+fn arc_edge(b: &mut Shapes, arc: &ArcGeom, ends: [usize; 2], what: &str) -> Vec<EdgeCurve> {
+    let c_tag = b.point(arc.center, format!("centre of {what} (arc)"));
+    let pieces = (arc.sweep.abs() / std::f64::consts::FRAC_PI_2)
+        .ceil()
+        .max(1.0) as usize;
+    let mut prev = ends[0];
+    (1..=pieces)
+        .map(|k| {
+            let (t0, t1) = ((k - 1) as f64 / pieces as f64, k as f64 / pieces as f64);
+            let next = if k == pieces {
+                ends[1]
+            } else {
+                b.point(arc.at(t1), format!("{what} arc point {k}"))
+            };
+            let tag = b.curve(
+                CurveDef::Arc(prev, c_tag, next),
+                format!("{what} (arc), t {t0:.6} .. {t1:.6}"),
+            );
+            prev = next;
+            EdgeCurve { tag, t0, t1 }
+        })
+        .collect()
 }
 
 /// Add a circle hole split at the mouth angles; returns the point tag of each mouth and the

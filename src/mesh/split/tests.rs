@@ -111,6 +111,7 @@ fn polar(cracks: &[(Vec<(usize, usize)>, CrackEnd, CrackEnd)]) -> Built {
             outer,
             holes: vec![],
             cracks: geo_cracks,
+            arcs: vec![],
         },
         paths,
     }
@@ -500,4 +501,38 @@ fn corrupted_meshes_give_errors_not_panics() {
         }
     }
     assert!(err > 200, "{ok} passed, {err} rejected");
+}
+
+/// Split `b`, check it, and compare its pieces with the count from the geometry.
+fn split_pieces(b: &Built) -> usize {
+    let mesh = split_cracks(&b.raw, &b.geometry).unwrap();
+    check(&mesh, &b.geometry, None).unwrap();
+    let n = crate::mesh::pieces::count(&mesh);
+    assert_eq!(
+        n,
+        crate::geometry::pieces(&b.geometry),
+        "mesh and geometry disagree"
+    );
+    n
+}
+
+#[test]
+fn pieces_after_splits_of_edge_and_through_cracks() {
+    use CrackEnd::{Mouth, Tip};
+    // an edge crack to the centre: one piece; the same crack on through the disc: two
+    assert_eq!(
+        split_pieces(&polar(&[(through_centre(18, 0, 4, 0), Mouth, Tip)])),
+        1
+    );
+    assert_eq!(
+        split_pieces(&polar(&[(through_centre(18, 0, 4, 4), Mouth, Mouth)])),
+        2
+    );
+    // two cracks across, at right angles through the centre, would meet there: a T or X
+    // junction the fan walk refuses today (issue 15, merging), so only apart
+    let b = polar(&[
+        (through_centre(18, 0, 4, 4), Mouth, Mouth),
+        (vec![(4, 9), (3, 9), (2, 9)], Mouth, Tip),
+    ]);
+    assert_eq!(split_pieces(&b), 2);
 }
