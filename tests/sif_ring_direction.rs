@@ -102,6 +102,7 @@ fn settings(criterion: Criterion, radii: Vec<f64>) -> Propagation {
         trigger_radius: 1.0,
         max_increments: 1,
         on_cut: OnCut::Stop,
+        trigger_tie: tearpath::solve::quasi_static::TIE,
         direction_state: DirectionState::Explicit,
     }
 }

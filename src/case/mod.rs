@@ -271,6 +271,9 @@ pub struct Propagation {
     pub on_cut: OnCut,
     /// Which state the direction is taken on.
     pub direction_state: DirectionState,
+    /// Static modes: tips within this fraction of the smallest load factor trigger together
+    /// \[-\] (`propagation.trigger_tie`).
+    pub trigger_tie: f64,
 }
 
 /// A validated case: what every stage of the program reads.

@@ -397,6 +397,11 @@ pub struct PropagationFile {
     pub max_increments: Option<usize>,
     /// Behaviour when the cracks separate the body into pieces. Default `run_until_failed`.
     pub on_cut: Option<OnCut>,
+    /// Static modes: tips whose load factor is within this fraction of the smallest one
+    /// trigger in the same increment \[-\], in \[0, 0.5\]. Default 1e-3
+    /// ([`crate::solve::quasi_static::TIE`]). A symmetric pair of tips on an unsymmetric mesh
+    /// needs a few percent to grow together (`docs/topology.md`).
+    pub trigger_tie: Option<f64>,
     /// State the direction is taken on. Default `equilibrium`.
     pub direction_state: Option<DirectionState>,
 }

@@ -545,7 +545,21 @@ fn propagation(
         // beam; on the gelatin they scatter the path by 0.11-0.17 mm between equally fine
         // meshes (0.002-0.008 mm on the equilibrium state).
         direction_state: p.direction_state.unwrap_or_default(),
+        trigger_tie: trigger_tie(c, p)?,
     })
+}
+
+/// Reads `propagation.trigger_tie`; produces the tie of the static modes \[-\]: finite, in
+/// \[0, 0.5\] (default [`crate::solve::quasi_static::TIE`]).
+fn trigger_tie(c: &Checker, p: &PropagationFile) -> Result<f64> {
+    let tie = p.trigger_tie.unwrap_or(crate::solve::quasi_static::TIE);
+    if !(tie.is_finite() && (0.0..=0.5).contains(&tie)) {
+        return Err(c.err(
+            "propagation.trigger_tie",
+            format!("expected a fraction in [0, 0.5], found {tie}"),
+        ));
+    }
+    Ok(tie)
 }
 
 /// Reads `propagation.ring_radii` and the tip size; produces the radii \[m\]: at least one,

@@ -262,6 +262,7 @@ pub fn rectangle_case(
             trigger_radius: 1.0,
             max_increments: 200,
             on_cut: OnCut::RunUntilFailed,
+            trigger_tie: crate::solve::quasi_static::TIE,
             direction_state: DirectionState::Explicit,
         },
     }

@@ -98,7 +98,7 @@ impl Run<'_> {
                 let top = ratios.iter().map(|r| r.2).fold(f64::NEG_INFINITY, f64::max);
                 let tips = ratios
                     .iter()
-                    .filter(|r| r.2 >= top * (1.0 - quasi_static::TIE))
+                    .filter(|r| r.2 >= top * (1.0 - self.case.propagation.trigger_tie))
                     .map(|r| (r.0, r.1))
                     .collect();
                 (eq, evaluations, SolveEnd::Triggered(tips))

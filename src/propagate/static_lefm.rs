@@ -23,7 +23,10 @@ impl Run<'_> {
     ) -> Result<SolveEnd> {
         let t0 = Instant::now();
         let field = StaticField::solve(mesh, &self.solve_case, end_time)?;
-        let (t, end) = match field.reach(quasi_static::trigger_stress(self.case)) {
+        let (t, end) = match field.reach_tied(
+            quasi_static::trigger_stress(self.case),
+            self.case.propagation.trigger_tie,
+        ) {
             Some(r) if r.time <= end_time => {
                 self.carry.load_factor = Some(r.load_factor);
                 (r.time, SolveEnd::Triggered(r.tips))

@@ -161,6 +161,12 @@ impl StaticField {
     /// The first load at which a tip's trigger value reaches `stress` \[Pa\]; `None` if no
     /// growing tip is in tension on its ring (the load never triggers it).
     pub fn reach(&self, stress: f64) -> Option<Reached> {
+        self.reach_tied(stress, TIE)
+    }
+
+    /// [`StaticField::reach`] with the tips whose load factor is within `tie` of the
+    /// smallest triggering together (`propagation.trigger_tie`).
+    pub fn reach_tied(&self, stress: f64, tie: f64) -> Option<Reached> {
         let factors: Vec<(usize, f64, f64)> = self
             .values
             .iter()
@@ -173,7 +179,7 @@ impl StaticField {
         }
         let tips = factors
             .iter()
-            .filter(|f| f.1 <= lam * (1.0 + TIE))
+            .filter(|f| f.1 <= lam * (1.0 + tie))
             .map(|&(i, _, s)| (i, lam * s))
             .collect();
         Some(Reached {

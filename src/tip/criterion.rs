@@ -467,6 +467,7 @@ mod tests {
             trigger_radius: 0.5,
             max_increments: 10,
             on_cut: OnCut::Stop,
+            trigger_tie: crate::solve::quasi_static::TIE,
             direction_state: DirectionState::Explicit,
         };
         let d = DirectionSettings::new(&p);
