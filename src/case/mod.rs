@@ -21,6 +21,7 @@ use crate::error::{Error, Result};
 
 pub mod program;
 pub mod raw;
+pub mod topology;
 pub mod validate;
 
 pub use program::{ramp_displacement, ramp_factor, ramp_time_at, ramp_velocity};
@@ -29,6 +30,7 @@ pub use raw::{
     DirectionState, GeometryFile, Hole, LoadFile, MaterialFile, MaterialModel, MeshFile, Method,
     OnCut, PropagationFile, RingRule, SolverFile, TriggerFile,
 };
+pub use topology::{Arc, Turn};
 pub use validate::{check_name, NAME_MAX};
 
 /// A point in the plane \[m\].
@@ -78,6 +80,9 @@ pub struct Geometry {
     pub holes: Vec<Hole>,
     /// The cracks: the initial ones, then as grown \[m\].
     pub cracks: Vec<Crack>,
+    /// Edges of the outer polygon or of polygon holes that are circular arcs.
+    #[serde(default)]
+    pub arcs: Vec<Arc>,
 }
 
 /// Validated material.
@@ -275,6 +280,9 @@ pub struct Propagation {
     pub rings_from_critical_distance: bool,
     /// How the ring criterion picks and keeps the rings' extrema.
     pub ring_rule: RingRule,
+    /// Static modes: tips within this fraction of the smallest load factor trigger together
+    /// \[-\] (`propagation.trigger_tie`).
+    pub trigger_tie: f64,
 }
 
 /// A validated case: what every stage of the program reads.

@@ -12,12 +12,12 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::raw::{
-    BoundaryPiece, CaseFile, CohesiveFile, Component, CrackEnd, GeometryFile, Hole, LoadFile,
-    MaterialFile, MaterialModel, MeshFile, OnCut, PropagationFile, SolverFile, TriggerFile,
+    BoundaryPiece, CaseFile, CohesiveFile, Component, GeometryFile, Hole, LoadFile, MaterialFile,
+    MaterialModel, MeshFile, OnCut, PropagationFile, SolverFile, TriggerFile,
 };
 use super::{
-    signed_area, Case, CohesiveLaw, Crack, Criterion, Geometry, Load, Material, MeshSizes, Point,
-    Propagation, SolverSettings, Trigger,
+    Case, CohesiveLaw, Crack, Criterion, Geometry, Load, Material, MeshSizes, Point, Propagation,
+    SolverSettings, Trigger,
 };
 use crate::error::{Error, Result};
 
@@ -113,6 +113,7 @@ impl Case {
                 outer: raw.geometry.outer,
                 holes: raw.geometry.holes,
                 cracks,
+                arcs: raw.geometry.arcs,
             },
             boundaries: raw.boundaries,
             thickness,
@@ -143,8 +144,9 @@ fn name_and_description(c: &Checker, name: &str, description: &str) -> Result<()
 }
 
 /// Reads `geometry`; produces the initial cracks (no segment cohesive yet). The outer
-/// polygon has at least 3 finite points and is counter-clockwise; holes are well formed;
-/// there is at least one crack, each of at least 2 finite points and at most one mouth.
+/// polygon has at least 3 finite points and is counter-clockwise (its arcs counted); holes
+/// and arcs are well formed; there is at least one crack, each of at least 2 finite
+/// points (a crack may have two mouths: from the boundary into a hole, say).
 fn geometry(c: &Checker, g: &GeometryFile) -> Result<Vec<Crack>> {
     if g.outer.len() < 3 {
         return Err(c.err(
@@ -155,8 +157,10 @@ fn geometry(c: &Checker, g: &GeometryFile) -> Result<Vec<Crack>> {
     for (i, p) in g.outer.iter().enumerate() {
         c.finite_point(&format!("geometry.outer[{i}]"), *p)?;
     }
-    let area = signed_area(&g.outer);
-    if area <= 0.0 {
+    let err = |f: String, m: String| c.err(f, m);
+    super::topology::arcs(&err, g)?;
+    let area = crate::geometry::Loop::new(&g.outer, &g.arcs, None).signed_area();
+    if !(area > 0.0) {
         return Err(c.err(
             "geometry.outer",
             format!("expected a counter-clockwise polygon (positive signed area), found signed area {area:e} m^2"),
@@ -179,12 +183,6 @@ fn geometry(c: &Checker, g: &GeometryFile) -> Result<Vec<Crack>> {
         }
         for (j, p) in cr.points.iter().enumerate() {
             c.finite_point(&format!("{f}.points[{j}]"), *p)?;
-        }
-        if cr.start == CrackEnd::Mouth && cr.end == CrackEnd::Mouth {
-            return Err(c.err(
-                f,
-                "a crack with two mouths cuts the body already; expected at most one mouth",
-            ));
         }
         cracks.push(Crack {
             points: cr.points.clone(),
@@ -605,6 +603,7 @@ fn propagation(
         critical_distance,
         rings_from_critical_distance: p.ring_fractions.is_some(),
         ring_rule: p.ring_rule.unwrap_or_default(),
+        trigger_tie: trigger_tie(c, p)?,
     })
 }
 
@@ -678,6 +677,19 @@ fn refine_for_rings(mut mesh: MeshSizes, p: &PropagationFile, prop: &Propagation
         mesh.size_tip = wanted.max(mesh.size_tip / RING_REFINEMENT_MAX);
     }
     mesh
+}
+
+/// Reads `propagation.trigger_tie`; produces the tie of the static modes \[-\]: finite, in
+/// \[0, 0.5\] (default [`crate::solve::quasi_static::TIE`]).
+fn trigger_tie(c: &Checker, p: &PropagationFile) -> Result<f64> {
+    let tie = p.trigger_tie.unwrap_or(crate::solve::quasi_static::TIE);
+    if !(tie.is_finite() && (0.0..=0.5).contains(&tie)) {
+        return Err(c.err(
+            "propagation.trigger_tie",
+            format!("expected a fraction in [0, 0.5], found {tie}"),
+        ));
+    }
+    Ok(tie)
 }
 
 /// Reads `propagation.ring_radii` and the tip size; produces the radii \[m\]: at least one,

@@ -539,6 +539,7 @@ mod tests {
             trigger_radius: 0.5,
             max_increments: 10,
             on_cut: OnCut::Stop,
+            trigger_tie: crate::solve::quasi_static::TIE,
             direction_state: DirectionState::Explicit,
             critical_distance: 1e-3,
             rings_from_critical_distance: false,
