@@ -26,7 +26,7 @@ pub use program::{ramp_displacement, ramp_factor, ramp_time_at, ramp_velocity};
 pub use raw::{
     BoundaryPiece, CaseFile, CohesiveFile, Component, CrackEnd, CrackFile, Criterion,
     DirectionState, GeometryFile, Hole, LoadFile, MaterialFile, MaterialModel, MeshFile, Method,
-    OnCut, PropagationFile, SolverFile, TriggerFile,
+    OnCut, PropagationFile, SolverFile, TriggerFile, VelocityTransfer,
 };
 pub use validate::{check_name, NAME_MAX};
 
@@ -226,6 +226,13 @@ pub struct SolverSettings {
     /// Explicit mode: start at the static state at [`STATIC_START_FRACTION`] of the first
     /// trigger (linear elastic cases only).
     pub static_start: bool,
+    /// Explicit mode: jump to the static state below each next trigger after a remesh
+    /// (linear elastic cases only).
+    #[serde(default)]
+    pub bridge: bool,
+    /// Explicit mode: how the velocity is carried onto a new mesh.
+    #[serde(default)]
+    pub velocity_transfer: VelocityTransfer,
 }
 
 /// The static start puts the explicit run where the trigger value is this fraction of the

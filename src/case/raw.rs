@@ -278,6 +278,29 @@ pub struct SolverFile {
     /// first trigger instead of ramping up to it step by step. Default false. Refused for a
     /// neo-Hookean case (its finite-strain state is not the linear static one).
     pub static_start: Option<bool>,
+    /// Explicit mode only: between triggers, jump through the quasi-static part of the load
+    /// rise ([`crate::propagate`] bridge step): after each remesh, the static equilibrium with
+    /// the cohesive elements as secant springs where the next trigger value is 90% of its
+    /// limit, then explicit dynamics through the trigger. Skipped (a note says why) where
+    /// the tip is already that close at the current load (a running crack). Default false.
+    /// Refused for a neo-Hookean case (its finite-strain state is not the linear static one).
+    pub bridge: Option<bool>,
+    /// Explicit mode only: how the velocity is carried onto a new mesh: `"interpolated"`
+    /// (default; barycentric, as the displacement) or `"energy_consistent"` (interpolated,
+    /// then the free dofs' velocities corrected so that momentum and kinetic energy equal
+    /// the old mesh's, [`crate::mesh::transfer`]).
+    pub velocity_transfer: Option<VelocityTransfer>,
+}
+
+/// How the velocity is carried onto a new mesh (`solver.velocity_transfer`).
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum VelocityTransfer {
+    /// Barycentric interpolation, as the displacement.
+    #[default]
+    Interpolated,
+    /// Interpolated, then corrected to the old mesh's momentum and kinetic energy.
+    EnergyConsistent,
 }
 
 /// How the trigger state of each increment is found.

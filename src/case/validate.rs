@@ -484,7 +484,18 @@ fn solver(c: &Checker, s: &SolverFile, material: &Material) -> Result<SolverSett
              explicitly: remove `static_start` or set it to false",
         ));
     }
+    let bridge = s.bridge.unwrap_or(false);
+    if bridge && material.model != MaterialModel::LinearElastic {
+        return Err(c.err(
+            "solver.bridge",
+            "the bridge jumps to the linear elastic static state; a neo-Hookean body is far \
+             from it (strains of tens of percent), so it must march explicitly: remove \
+             `bridge` or set it to false",
+        ));
+    }
     Ok(SolverSettings {
+        bridge,
+        velocity_transfer: s.velocity_transfer.unwrap_or_default(),
         safety_factor,
         end_time: s.end_time,
         damping,

@@ -31,6 +31,7 @@ pub mod msh;
 pub mod renumber;
 pub mod split;
 pub mod structured;
+pub mod transfer;
 
 use serde::{Deserialize, Serialize};
 

@@ -278,6 +278,8 @@ pub fn default_settings() -> SolverSettings {
         threads: 1,
         method: crate::case::Method::Explicit,
         static_start: false,
+        bridge: false,
+        velocity_transfer: crate::case::VelocityTransfer::Interpolated,
     }
 }
 

@@ -4,8 +4,10 @@ use std::time::Instant;
 
 use super::records::RemeshRecord;
 use super::Run;
+use crate::case::{Case, VelocityTransfer};
 use crate::error::Result;
 use crate::mesh::map as mapping;
+use crate::mesh::transfer;
 use crate::mesh::Mesh;
 use crate::solve::explicit::{Energies, Solver, SolverState};
 
@@ -69,6 +71,12 @@ impl Run<'_> {
             counters: old.counters,
         };
         solver.set_state(&mapped)?;
+        let velocity_scale = match self.case.solver.velocity_transfer {
+            VelocityTransfer::Interpolated => None,
+            VelocityTransfer::EnergyConsistent => {
+                Some(consistent_velocity(self.case, prev, solver)?)
+            }
+        };
         let after = solver.energies();
         self.rec.summary.remeshes.push(RemeshRecord {
             iteration: k,
@@ -78,8 +86,40 @@ impl Run<'_> {
             strain_after: after.strain,
             kinetic_before: prev.energies.kinetic,
             kinetic_after: after.kinetic,
+            energy_change_j: held(&after) - held(&prev.energies),
+            balance_error_before: prev.energies.balance_error,
+            balance_error_after: after.balance_error,
+            velocity_scale,
         });
         self.rec.summary.wall_s.mapping += t0.elapsed().as_secs_f64();
         Ok(())
     }
+}
+
+/// The energy the state holds that a mapping can change: strain + kinetic + stored
+/// cohesive energy \[J\] (the counters carry over unchanged).
+fn held(e: &Energies) -> f64 {
+    e.strain + e.kinetic + e.cohesive_elastic
+}
+
+/// `solver.velocity_transfer = "energy_consistent"`: correct the interpolated velocity in
+/// `solver` so that it carries the momentum and kinetic energy of `prev`'s
+/// ([`transfer::correct_velocity`]); the prescribed dofs keep their programme. Reads the
+/// old mesh's lumped masses (density x mass scaling, thickness); returns the factor s on
+/// the fluctuation (1 when the target was out of reach and nothing changed).
+fn consistent_velocity(case: &Case, prev: &Previous, solver: &mut Solver) -> Result<f64> {
+    let rho = case.material.density * case.solver.mass_scaling;
+    let old_mass = transfer::lumped_mass(&prev.mesh, rho, case.thickness);
+    let target = transfer::motion(&prev.state.v, &old_mass, |_| true);
+    let mut state = solver.state()?;
+    let t = transfer::correct_velocity(
+        &mut state.v,
+        solver.nodal_mass(),
+        &solver.free_dofs(),
+        target,
+    );
+    if t.applied {
+        solver.set_state(&state)?;
+    }
+    Ok(t.scale)
 }

@@ -34,8 +34,10 @@
 //! [`Observer`] as [`Event`]s (the command line prints them).
 
 mod advance;
+mod bridge;
 pub mod checkpoint;
 mod direction;
+mod energy;
 mod explicit;
 mod history;
 mod map;
@@ -62,6 +64,8 @@ use self::history::History;
 use self::map::{map_history, Previous};
 
 pub use self::advance::{advance_tip, TipStep, CUT_MARGIN};
+pub use self::bridge::{BridgeStats, BRIDGE_FRACTION};
+pub use self::energy::BALANCE_LIMIT;
 pub use self::explicit::{approach_ratio, QUASI_STATIC_LIMIT};
 pub use self::history::BALANCE_FLOOR;
 pub use self::records::{
@@ -370,6 +374,7 @@ impl Run<'_> {
                 Ok(self.rec.summary)
             }
             (Ok(stop), _) => {
+                self.balance_warning();
                 self.rec.summary.status = RunStatus::Finished;
                 self.rec.summary.reason = stop.describe();
                 self.finish()?;
@@ -517,7 +522,14 @@ impl Run<'_> {
         match method {
             Method::Explicit => {
                 match previous {
-                    Some(prev) => self.at(Stage::Map(k), |r| r.map_step(k, &prev, mesh, solver))?,
+                    Some(prev) => {
+                        self.at(Stage::Map(k), |r| r.map_step(k, &prev, mesh, solver))?;
+                        if self.case.solver.bridge {
+                            self.at(Stage::Solve(method), |r| {
+                                r.bridge_step(mesh, solver, end_time)
+                            })?;
+                        }
+                    }
                     None => self.at(Stage::StaticStart, |r| {
                         r.static_start_step(mesh, solver, end_time)
                     })?,

@@ -119,6 +119,21 @@ pub struct RemeshRecord {
     /// Kinetic energy before / after mapping \[J\].
     pub kinetic_before: f64,
     pub kinetic_after: f64,
+    /// Change of strain + kinetic + stored cohesive energy the mapping caused \[J\]
+    /// (positive: energy created; the counters carry over, so all of it goes into the
+    /// balance error).
+    #[serde(default)]
+    pub energy_change_j: f64,
+    /// The run's energy balance error just before / after the mapping \[-\].
+    #[serde(default)]
+    pub balance_error_before: f64,
+    #[serde(default)]
+    pub balance_error_after: f64,
+    /// `velocity_transfer = "energy_consistent"`: the factor on the interpolated velocity's
+    /// fluctuation that restored the old kinetic energy \[-\] (1: out of reach, left
+    /// interpolated).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_scale: Option<f64>,
 }
 
 /// The static start of an explicit run (iteration 0).
@@ -179,6 +194,9 @@ pub struct RunSummary {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub secant: Option<SecantStats>,
     pub wall_s: WallTime,
+    /// Explicit mode with `solver.bridge`: the jumps through the quasi-static load rise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bridge: Option<super::bridge::BridgeStats>,
 }
 
 impl RunSummary {
@@ -226,6 +244,7 @@ impl RunSummary {
             equilibrium: None,
             secant: None,
             wall_s: WallTime::default(),
+            bridge: None,
         }
     }
 }

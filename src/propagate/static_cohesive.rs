@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use super::records::SecantStats;
-use super::trigger::{trigger_check, TriggerTips};
+use super::trigger::{trigger_check, watched_dofs, TriggerTips};
 use super::{Run, SolveEnd};
 use crate::error::Result;
 use crate::mesh::Mesh;
@@ -38,15 +38,7 @@ impl Run<'_> {
             mut patches,
             pairs: tip_pairs,
         } = TriggerTips::new(mesh, case);
-        // The dofs the trigger reads: the nodes of every patch's recovery triangles.
-        let mut watch: Vec<usize> = patches
-            .iter()
-            .flat_map(|p| p.recovery_triangles().iter())
-            .flat_map(|&e| mesh.triangles[e as usize])
-            .flat_map(|v| [2 * v as usize, 2 * v as usize + 1])
-            .collect();
-        watch.sort_unstable();
-        watch.dedup();
+        let watch = watched_dofs(mesh, &patches);
         let prob =
             crate::solve::linear::StaticProblem::from_case(mesh, &self.solve_case, end_time)?;
         let sys = crate::solve::secant::CrackSystem::new(

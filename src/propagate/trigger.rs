@@ -42,6 +42,20 @@ impl<'m> TriggerTips<'m> {
     }
 }
 
+/// The dofs the trigger reads on a static state: both dofs of every node of every patch's
+/// recovery triangles, sorted, each once.
+pub(super) fn watched_dofs(mesh: &Mesh, patches: &[TipPatch<'_>]) -> Vec<usize> {
+    let mut watch: Vec<usize> = patches
+        .iter()
+        .flat_map(|p| p.recovery_triangles().iter())
+        .flat_map(|&e| mesh.triangles[e as usize])
+        .flat_map(|v| [2 * v as usize, 2 * v as usize + 1])
+        .collect();
+    watch.sort_unstable();
+    watch.dedup();
+    watch
+}
+
 /// (trigger value, its limit) of one tip: the ring stress against the trigger stress, or the
 /// damage of the tip's cohesive element against the threshold. A tip without a cohesive
 /// element (the initial notch) has no damage to read: it triggers on the stress at the

@@ -706,6 +706,14 @@ impl Solver {
     pub fn nodal_mass(&self) -> &[f64] {
         &self.mass
     }
+    /// Per dof: free (true) or prescribed by the load programme (false).
+    pub fn free_dofs(&self) -> Vec<bool> {
+        let mut free = vec![true; 2 * self.n_nodes];
+        for p in &self.prescribed {
+            free[p.dof] = false;
+        }
+        free
+    }
     /// Threads used by the step.
     pub fn threads(&self) -> usize {
         self.threads

@@ -1,0 +1,81 @@
+//! Static bridging of the explicit method (`solver.bridge`, issue 17 item 4) against the
+//! full explicit march on the same case.
+//!
+//! Reference: the explicit run without the bridge, which marches through the whole load
+//! rise between two triggers at the stable step. The bridge replaces that march after each
+//! remesh by the secant equilibrium where the trigger ratio is 0.9 and marches the rest, so
+//! the trigger must come at the load the march reaches it, and the direction chosen there
+//! must be the march's.
+//!
+//! ```text
+//!   beam_mixed_mode, static start, 6 increments
+//!   increment 1: both runs identical (the bridge starts after the first remesh)
+//!   increment 2-6: march ─► trigger (t, F_static, theta_P)
+//!                   bridge ─► same trigger within the tolerances below
+//! ```
+//!
+//! Tolerances: the trigger's load on its equilibrium state (`static_load_force`, the load
+//! without the body's vibration, which the bridge removes and the march keeps) within 2%;
+//! theta_P within 1 deg (the beam's own rings differ from one another by 2-5 deg,
+//! README, so 1 deg is well inside what the direction itself resolves). The loading time
+//! also agrees within 2% of the trigger time.
+
+mod support;
+
+use support::cases::case_dir;
+use support::read_json;
+use tearpath::case::Case;
+use tearpath::propagate::{run, RunOptions, RunStatus};
+
+/// The beam with the static start and 6 increments, bridged or not; its path.json and
+/// summary.json.
+fn beam(bridge: bool) -> (serde_json::Value, serde_json::Value) {
+    let mut case = Case::from_file(&case_dir("beam_mixed_mode").join("case.json")).unwrap();
+    case.solver.static_start = true;
+    case.solver.bridge = bridge;
+    case.propagation.max_increments = 6;
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("run");
+    let s = run(&case, &dir, &RunOptions::default()).expect("the run");
+    assert_eq!(s.status, RunStatus::Finished, "{}", s.reason);
+    (
+        read_json(&dir.join("path.json")),
+        read_json(&dir.join("summary.json")),
+    )
+}
+
+#[test]
+fn bridged_beam_triggers_at_the_marched_load_and_direction() {
+    let (march, march_s) = beam(false);
+    let (bridged, bridged_s) = beam(true);
+    let b = &bridged_s["bridge"];
+    eprintln!("bridge: {b}");
+    assert!(
+        b["applied"].as_u64().unwrap() >= 1,
+        "the bridge never jumped: {b}"
+    );
+    assert!(march_s.get("bridge").is_none());
+    let steps = |s: &serde_json::Value| s["solver_steps"].as_u64().unwrap();
+    eprintln!(
+        "solver steps: march {}, bridged {}",
+        steps(&march_s),
+        steps(&bridged_s)
+    );
+    let inc_m = march["increments"].as_array().unwrap();
+    let inc_b = bridged["increments"].as_array().unwrap();
+    assert_eq!(inc_m.len(), inc_b.len());
+    for (i, (m, b)) in inc_m.iter().zip(inc_b).enumerate() {
+        let f = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap();
+        let (fm, fb) = (f(m, "static_load_force"), f(b, "static_load_force"));
+        let (tm, tb) = (f(m, "time"), f(b, "time"));
+        let (am, ab) = (f(m, "theta_p_deg"), f(b, "theta_p_deg"));
+        eprintln!(
+            "increment {i}: load {fm:.5e} / {fb:.5e} N ({:+.3}%), time {tm:.5e} / {tb:.5e} s, \
+             theta_P {am:.3} / {ab:.3} deg",
+            100.0 * (fb - fm) / fm
+        );
+        assert!((fb - fm).abs() <= 0.02 * fm.abs(), "increment {i}: load");
+        assert!((tb - tm).abs() <= 0.02 * tm, "increment {i}: time");
+        assert!((ab - am).abs() <= 1.0, "increment {i}: direction");
+    }
+}
