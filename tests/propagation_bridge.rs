@@ -79,3 +79,18 @@ fn bridged_beam_triggers_at_the_marched_load_and_direction() {
         assert!((ab - am).abs() <= 1.0, "increment {i}: direction");
     }
 }
+
+/// The bridge is the linear elastic static state: a neo-Hookean case asking for it is
+/// refused with the field named, and a case that does not say gets it off.
+#[test]
+fn bridge_is_refused_for_a_neo_hookean_body_and_off_by_default() {
+    let path = case_dir("gelatin_tension").join("case.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let default = Case::from_json(&text, &path).expect("the case");
+    assert!(!default.solver.bridge);
+    let asked = text.replace("\"solver\": {", "\"solver\": {\"bridge\": true, ");
+    let msg = Case::from_json(&asked, &path)
+        .expect_err("refused")
+        .to_string();
+    assert!(msg.contains("solver.bridge"), "{msg}");
+}

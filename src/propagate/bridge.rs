@@ -34,8 +34,11 @@
 //! later in load than the march's, whose stress waves carry it to the trigger earlier.
 //!
 //! Not applied (counted in the [`BridgeStats`] with the reason) where it is not the state
-//! the explicit march would reach: the trigger ratio is already at the fraction at the
-//! current load (the crack runs: its own dynamics must decide), the load programme has
+//! the explicit march would reach: the mapped state is dynamic (kinetic above
+//! [`QUASI_STATIC_LIMIT`] of the strain energy: a running crack, whose stress waves may
+//! trigger the tip below the static trigger load; without this guard the bridge delayed
+//! the increments of `cases/pmma_running_crack` by up to 0.27 ms), or the trigger ratio is
+//! already at the fraction at the current load (its own dynamics must decide), the load programme has
 //! ended or never brings the tip there, damping is on, or the body is cut.
 //!
 //! # Energy bookkeeping
@@ -56,6 +59,7 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+use super::explicit::QUASI_STATIC_LIMIT;
 use super::trigger::{trigger_check, watched_dofs, TriggerTips};
 use super::Run;
 use crate::case::{ramp_displacement, ramp_time_at, ramp_velocity, STATIC_START_FRACTION};
@@ -130,7 +134,10 @@ impl Run<'_> {
         let lambda_0 = ramp_displacement(t_0, ramp_time) / g_ref;
         let possible =
             !self.carry.cut && case.solver.damping == 0.0 && lambda_0 > 0.0 && lambda_0 < 1.0;
-        let landing = if possible {
+        let e = solver.energies();
+        let landing = if possible && e.kinetic > QUASI_STATIC_LIMIT * e.strain {
+            Landing::Running(0)
+        } else if possible {
             let floor = solver.state()?.cohesive_delta_max;
             self.bridge_landing(mesh, &floor, lambda_0, end_time)?
         } else {
