@@ -44,7 +44,7 @@ fn balance_samples(history: &std::path::Path) -> Vec<(f64, f64)> {
     let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
     let col = header
         .iter()
-        .position(|h| h.starts_with("balance_error"))
+        .position(|h| h.contains("balance_error"))
         .expect("a balance column");
     lines
         .map(|l| {
