@@ -32,6 +32,7 @@ pub mod pieces;
 pub mod renumber;
 pub mod split;
 pub mod structured;
+pub mod transfer;
 
 use serde::{Deserialize, Serialize};
 
