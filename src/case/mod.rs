@@ -20,14 +20,17 @@ use crate::error::{Error, Result};
 
 pub mod program;
 pub mod raw;
+pub mod tools;
 pub mod validate;
 
 pub use program::{ramp_displacement, ramp_factor, ramp_time_at, ramp_velocity};
 pub use raw::{
     BoundaryPiece, CaseFile, CohesiveFile, Component, CrackEnd, CrackFile, Criterion,
     DirectionState, GeometryFile, Hole, LoadFile, MaterialFile, MaterialModel, MeshFile, Method,
-    OnCut, PropagationFile, SolverFile, TriggerFile,
+    OnCut, PropagationFile, SolverFile, ToolContactFile, ToolFile, ToolMotionFile, ToolShapeFile,
+    ToolSide, TriggerFile,
 };
+pub use tools::{Tool, ToolContact, ToolMotion, ToolShape};
 pub use validate::{check_name, NAME_MAX};
 
 /// A point in the plane \[m\].
@@ -289,6 +292,9 @@ pub struct Case {
     pub mesh: MeshSizes,
     pub solver: SolverSettings,
     pub propagation: Propagation,
+    /// Rigid tools driven into the body ([`tools`]); none in most cases.
+    #[serde(default)]
+    pub tools: Vec<Tool>,
 }
 
 /// Signed area of a polygon (positive when counter-clockwise) \[m^2\].

@@ -45,6 +45,10 @@ pub struct CaseFile {
     /// Propagation settings. Default: every field at its default.
     #[serde(default)]
     pub propagation: PropagationFile,
+    /// Rigid tools driven into the body (needles, blades, punches), each with its shape,
+    /// motion, friction and contact settings ([`ToolFile`]). Default: none.
+    #[serde(default)]
+    pub tools: Vec<ToolFile>,
 }
 
 /// Outer polygon, holes and cracks.
@@ -394,4 +398,128 @@ pub struct PropagationFile {
     pub on_cut: Option<OnCut>,
     /// State the direction is taken on. Default `equilibrium`.
     pub direction_state: Option<DirectionState>,
+}
+
+/// A rigid tool driven into the body (`tools[i]`): not meshed, in contact with every free
+/// surface of the body (crack faces included) by penalty contact with Coulomb friction
+/// ([`crate::fem::contact`]). It only translates.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ToolFile {
+    /// Name: 1 to 32 ASCII letters, digits, `_` or `-`, unique among the tools; it names
+    /// the tool's columns of `history.csv` and its record in `summary.json`. Required.
+    pub name: String,
+    /// The shape in its start position \[m\]. Required.
+    pub shape: ToolShapeFile,
+    /// The prescribed motion. Required.
+    pub motion: ToolMotionFile,
+    /// Coulomb friction coefficient mu between tool and body \[-\], >= 0. Default 0.
+    #[serde(default)]
+    pub friction: Option<f64>,
+    /// Contact settings. Default: every field at its default.
+    #[serde(default)]
+    pub contact: ToolContactFile,
+}
+
+/// Which side of the tool's axis (the direction of insertion), looking along it: `left` is
+/// the axis turned +90 deg (counter-clockwise).
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ToolSide {
+    Left,
+    Right,
+}
+
+/// The shape of a tool in its start position \[m\]; `axis` is the direction of insertion
+/// (any length, not zero). Angles in degrees. The generators and their sketches are in
+/// [`super::tools`].
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ToolShapeFile {
+    /// A simple polygon (any orientation, at least 3 points, not self-intersecting)
+    /// \[m\]; `axis` (default: the direction of the motion) is the direction its forces are
+    /// resolved on.
+    Polygon {
+        points: Vec<Point>,
+        #[serde(default)]
+        axis: Option<Point>,
+    },
+    /// A bevel-tip needle (plane section through its axis): a strip of width `diameter`
+    /// \[m\] behind `tip` (the point of the bevel) \[m\], `length` \[m\] long; the bevel face
+    /// meets the far face at `bevel_angle` \[deg\], in (0, 90), to the axis and faces
+    /// `bevel_side` (the point lies on the other face).
+    BevelNeedle {
+        tip: Point,
+        axis: Point,
+        diameter: f64,
+        bevel_angle: f64,
+        bevel_side: ToolSide,
+        length: f64,
+    },
+    /// A symmetric wedge or blade: two flanks at +-`angle`/2 \[deg\] (included angle in
+    /// (0, 180)) about the axis from `tip` \[m\], `length` \[m\] long; with `thickness`
+    /// \[m\] the flanks stop where the wedge is that thick and the blade runs on parallel
+    /// (default: the flanks run the whole length).
+    Wedge {
+        tip: Point,
+        axis: Point,
+        angle: f64,
+        length: f64,
+        #[serde(default)]
+        thickness: Option<f64>,
+    },
+    /// A flat punch: a rectangle `width` x `length` \[m\] whose flat face, centred on
+    /// `center` \[m\], faces along the axis.
+    FlatPunch {
+        center: Point,
+        axis: Point,
+        width: f64,
+        length: f64,
+    },
+    /// A rigid cylinder (a circle in the section) of `radius` \[m\] about `center` \[m\];
+    /// `axis` default: the direction of the motion.
+    Cylinder {
+        center: Point,
+        radius: f64,
+        #[serde(default)]
+        axis: Option<Point>,
+    },
+}
+
+/// How a tool moves (it translates only).
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ToolMotionFile {
+    /// At `velocity` `[v_x, v_y]` \[m/s\] (finite, not zero) after the smooth velocity
+    /// ramp of the displacement loads over `ramp_time` \[s\], > 0
+    /// ([`super::program::ramp_displacement`]).
+    Velocity { velocity: Point, ramp_time: f64 },
+    /// Through the displacements `[t, d_x, d_y]` (\[s\], \[m\], \[m\]) from the start
+    /// position, linear in between and held after the last; times strictly increasing,
+    /// the first `[0, 0, 0]`; at least two points.
+    Path { points: Vec<[f64; 3]> },
+}
+
+/// Contact settings of a tool. Every field is optional.
+#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ToolContactFile {
+    /// Normal penalty stiffness per unit contact area \[Pa/m\], > 0: a pressure p
+    /// penetrates p / penalty. Default 10 E / (1 - nu^2) / mesh.size_tip (penetration a
+    /// tenth of a tip size at a pressure of one plane-strain modulus).
+    pub penalty: Option<f64>,
+    /// Tangential (stick) penalty stiffness per unit area \[Pa/m\], > 0. Default: `penalty`.
+    pub tangential_penalty: Option<f64>,
+    /// How deep the tool may start inside the body \[m\], >= 0. Default 0.05 x
+    /// mesh.size_tip.
+    pub start_tolerance: Option<f64>,
+    /// Mesh size along the tool's contact zone \[m\], > 0. Default mesh.size_crack.
+    pub mesh_size: Option<f64>,
+    /// Distance from the tool over which the size grows to mesh.size_far \[m\], > 0.
+    /// Default mesh.crack_radius.
+    pub mesh_radius: Option<f64>,
+    /// Travel refined ahead of the tool at each remesh \[m\], > 0. Default: 3 x the
+    /// increment length, or more (1.5 x the travel since the previous remesh; on the
+    /// first mesh, until the tool passes the nearest crack tip).
+    pub lookahead: Option<f64>,
 }

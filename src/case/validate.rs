@@ -13,8 +13,10 @@ use std::path::Path;
 
 use super::raw::{
     BoundaryPiece, CaseFile, CohesiveFile, CrackEnd, GeometryFile, Hole, LoadFile, MaterialFile,
-    MaterialModel, MeshFile, OnCut, PropagationFile, SolverFile, TriggerFile,
+    MaterialModel, MeshFile, OnCut, PropagationFile, SolverFile, ToolFile, ToolMotionFile,
+    ToolShapeFile, TriggerFile,
 };
+use super::tools::{self as tl, Tool, ToolContact, ToolMotion};
 use super::{
     signed_area, Case, CohesiveLaw, Crack, Criterion, Geometry, Load, Material, MeshSizes, Point,
     Propagation, SolverSettings, Trigger,
@@ -53,19 +55,19 @@ pub fn check_name(name: &str) -> std::result::Result<(), String> {
 }
 
 /// Builds the errors of one case file and holds the common value checks.
-struct Checker<'a> {
+pub(super) struct Checker<'a> {
     path: &'a Path,
 }
 
 impl Checker<'_> {
-    fn err(&self, field: impl Into<String>, message: impl Into<String>) -> Error {
+    pub(super) fn err(&self, field: impl Into<String>, message: impl Into<String>) -> Error {
         Error::CaseValue {
             path: self.path.to_path_buf(),
             field: field.into(),
             message: message.into(),
         }
     }
-    fn positive(&self, field: &str, v: f64) -> Result<f64> {
+    pub(super) fn positive(&self, field: &str, v: f64) -> Result<f64> {
         if v.is_finite() && v > 0.0 {
             Ok(v)
         } else {
@@ -75,7 +77,7 @@ impl Checker<'_> {
             ))
         }
     }
-    fn finite_point(&self, field: &str, p: Point) -> Result<Point> {
+    pub(super) fn finite_point(&self, field: &str, p: Point) -> Result<Point> {
         if p[0].is_finite() && p[1].is_finite() {
             Ok(p)
         } else {
@@ -103,7 +105,14 @@ impl Case {
         let loads = loads(&c, &raw.loads, &raw.boundaries)?;
         let mesh = mesh(&c, &raw.mesh)?;
         let solver = solver(&c, &raw.solver, &material)?;
-        let propagation = propagation(&c, &raw.propagation, &mesh, &cohesive)?;
+        let mut propagation = propagation(&c, &raw.propagation, &mesh, &cohesive)?;
+        let tools = tools(
+            &c,
+            &raw.tools,
+            &raw.geometry,
+            (&material, &mesh, &solver, &propagation),
+        )?;
+        tool_direction_state(&c, &raw.propagation, &tools, &mut propagation)?;
         Ok(Case {
             source: path.to_path_buf(),
             name: raw.name,
@@ -121,6 +130,7 @@ impl Case {
             mesh,
             solver,
             propagation,
+            tools,
         })
     }
 }
@@ -596,4 +606,339 @@ fn trigger(c: &Checker, p: &PropagationFile, cohesive: &CohesiveLaw) -> Result<T
             }
         },
     )
+}
+
+/// Reads `propagation.direction_state` as written and the tools; with tools, the
+/// direction is taken on the explicit state (the static equilibrium solve has no tool
+/// contact): the default becomes `explicit`, and `equilibrium` written out is an error.
+fn tool_direction_state(
+    c: &Checker,
+    raw: &PropagationFile,
+    tools: &[Tool],
+    p: &mut Propagation,
+) -> Result<()> {
+    if tools.is_empty() {
+        return Ok(());
+    }
+    match raw.direction_state {
+        None => p.direction_state = super::DirectionState::Explicit,
+        Some(super::DirectionState::Equilibrium) => {
+            return Err(c.err(
+                "propagation.direction_state",
+                "`equilibrium` has no tool contact (the static solve leaves the tools out); a case with `tools` takes the direction on the `explicit` state",
+            ))
+        }
+        Some(_) => {}
+    }
+    Ok(())
+}
+
+/// Longest tool name \[characters\].
+pub const TOOL_NAME_MAX: usize = 32;
+
+/// Reads `tools`, the outer polygon and holes of `geometry`, and the validated material
+/// (default penalty), mesh sizes (default tolerances and sizes), solver (tools need the
+/// explicit method) and propagation (default lookahead); produces the [`Tool`]s in file
+/// order. Names are unique ([`TOOL_NAME_MAX`] ASCII letters, digits, `_`, `-`); see
+/// [`tool`] for each.
+fn tools(
+    c: &Checker,
+    raw: &[ToolFile],
+    g: &GeometryFile,
+    (material, mesh, solver, propagation): (&Material, &MeshSizes, &SolverSettings, &Propagation),
+) -> Result<Vec<Tool>> {
+    if !raw.is_empty() && solver.method.is_static() {
+        return Err(c.err(
+            "solver.method",
+            format!(
+                "`{}` has no time to move a tool in; a case with `tools` needs the explicit method",
+                solver.method.name()
+            ),
+        ));
+    }
+    let most = crate::solve::explicit::MAX_TOOLS;
+    if raw.len() > most {
+        return Err(c.err(
+            "tools",
+            format!("{} tools: expected at most {most}", raw.len()),
+        ));
+    }
+    let holes: Vec<Vec<Point>> = g
+        .holes
+        .iter()
+        .map(|h| match h {
+            Hole::Circle { center, radius } => {
+                crate::geometry::circle_polygon(*center, *radius, 256)
+            }
+            Hole::Polygon { points } => points.clone(),
+        })
+        .collect();
+    let mut out: Vec<Tool> = Vec::new();
+    for (i, t) in raw.iter().enumerate() {
+        let f = format!("tools[{i}]");
+        let name_ok = !t.name.is_empty()
+            && t.name.len() <= TOOL_NAME_MAX
+            && t.name
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-');
+        if !name_ok {
+            return Err(c.err(
+                format!("{f}.name"),
+                format!(
+                    "{:?}: expected 1 to {TOOL_NAME_MAX} ASCII letters, digits, '_' or '-'",
+                    t.name
+                ),
+            ));
+        }
+        if out.iter().any(|o| o.name == t.name) {
+            return Err(c.err(
+                format!("{f}.name"),
+                format!("`{}` names two tools; expected unique names", t.name),
+            ));
+        }
+        let tool = tool(c, &f, t, (material, mesh, propagation))?;
+        let depth = tl::start_depth(&tool.shape, [0.0, 0.0], &g.outer, &holes);
+        if depth > tool.contact.start_tolerance {
+            return Err(c.err(
+                format!("{f}.shape"),
+                format!(
+                    "the tool starts {depth:.3e} m inside the body (more than \
+                     contact.start_tolerance = {:.3e} m); place it outside, touching at most",
+                    tool.contact.start_tolerance
+                ),
+            ));
+        }
+        out.push(tool);
+    }
+    Ok(out)
+}
+
+/// Reads one tool (`f` is its field, `tools[i]`), the material, the mesh sizes and the
+/// increment length; produces the [`Tool`]: its motion ([`tool_motion`]), its axis (the
+/// shape's, or the motion's direction), its outline ([`tool_shape`]), friction >= 0 and
+/// the contact settings with their defaults (raw.rs `ToolContactFile`).
+fn tool(
+    c: &Checker,
+    f: &str,
+    t: &ToolFile,
+    (material, mesh, propagation): (&Material, &MeshSizes, &Propagation),
+) -> Result<Tool> {
+    let motion = tool_motion(c, f, &t.motion)?;
+    let axis = tool_axis(c, f, &t.shape, &motion)?;
+    tool_shape(c, f, &t.shape)?;
+    let (shape, tip) = tl::generate(&t.shape, axis);
+    let friction = t.friction.unwrap_or(0.0);
+    if !(friction >= 0.0 && friction.is_finite()) {
+        return Err(c.err(
+            format!("{f}.friction"),
+            format!("expected a finite coefficient >= 0, found {friction}"),
+        ));
+    }
+    let cf = &t.contact;
+    let nu = material.poisson_ratio;
+    let e_plane = material.young_modulus / (1.0 - nu * nu);
+    let field = |k: &str| format!("{f}.contact.{k}");
+    let penalty = c.positive(
+        &field("penalty"),
+        cf.penalty.unwrap_or(10.0 * e_plane / mesh.size_tip),
+    )?;
+    let tangential_penalty = c.positive(
+        &field("tangential_penalty"),
+        cf.tangential_penalty.unwrap_or(penalty),
+    )?;
+    let start_tolerance = cf.start_tolerance.unwrap_or(0.05 * mesh.size_tip);
+    if !(start_tolerance >= 0.0 && start_tolerance.is_finite()) {
+        return Err(c.err(
+            field("start_tolerance"),
+            format!("expected a finite length >= 0, found {start_tolerance}"),
+        ));
+    }
+    let contact = ToolContact {
+        penalty,
+        tangential_penalty,
+        start_tolerance,
+        mesh_size: c.positive(&field("mesh_size"), cf.mesh_size.unwrap_or(mesh.size_crack))?,
+        mesh_radius: c.positive(
+            &field("mesh_radius"),
+            cf.mesh_radius.unwrap_or(mesh.crack_radius),
+        )?,
+        lookahead: c.positive(
+            &field("lookahead"),
+            cf.lookahead.unwrap_or(3.0 * propagation.increment_length),
+        )?,
+    };
+    Ok(Tool {
+        name: t.name.clone(),
+        shape,
+        axis,
+        tip,
+        motion,
+        friction,
+        contact,
+        generator: t.shape.clone(),
+    })
+}
+
+/// Reads `tools[i].motion`; produces the [`ToolMotion`]: a finite, non-zero velocity and a
+/// positive ramp time, or a path of at least two finite points, the first `[0, 0, 0]`,
+/// times strictly increasing.
+fn tool_motion(c: &Checker, f: &str, m: &ToolMotionFile) -> Result<ToolMotion> {
+    Ok(match m {
+        ToolMotionFile::Velocity {
+            velocity,
+            ramp_time,
+        } => {
+            c.finite_point(&format!("{f}.motion.velocity"), *velocity)?;
+            if tl::unit(*velocity).is_none() {
+                return Err(c.err(
+                    format!("{f}.motion.velocity"),
+                    "expected a non-zero velocity [m/s]",
+                ));
+            }
+            c.positive(&format!("{f}.motion.ramp_time"), *ramp_time)?;
+            ToolMotion::Velocity {
+                velocity: *velocity,
+                ramp_time: *ramp_time,
+            }
+        }
+        ToolMotionFile::Path { points } => {
+            let field = format!("{f}.motion.points");
+            if points.len() < 2 {
+                return Err(c.err(
+                    field,
+                    format!(
+                        "expected at least 2 points [t, d_x, d_y], found {}",
+                        points.len()
+                    ),
+                ));
+            }
+            if let Some(k) = points.iter().position(|p| p.iter().any(|v| !v.is_finite())) {
+                return Err(c.err(format!("{field}[{k}]"), "expected finite numbers"));
+            }
+            if points[0] != [0.0, 0.0, 0.0] {
+                return Err(c.err(
+                    format!("{field}[0]"),
+                    "expected [0, 0, 0]: the path starts at the shape's position at t = 0",
+                ));
+            }
+            if let Some(k) = (1..points.len()).find(|&k| points[k][0] <= points[k - 1][0]) {
+                return Err(c.err(
+                    format!("{field}[{k}]"),
+                    format!(
+                        "time {} s does not follow {} s: expected strictly increasing times",
+                        points[k][0],
+                        points[k - 1][0]
+                    ),
+                ));
+            }
+            ToolMotion::Path {
+                points: points.clone(),
+            }
+        }
+    })
+}
+
+/// Reads the axis of `tools[i].shape` (or, where it is optional and absent, the motion's
+/// direction); produces it as a unit vector. An error for a zero or non-finite axis, or a
+/// motion that never moves the tool when the axis is taken from it.
+fn tool_axis(c: &Checker, f: &str, s: &ToolShapeFile, motion: &ToolMotion) -> Result<Point> {
+    let given = match s {
+        ToolShapeFile::BevelNeedle { axis, .. }
+        | ToolShapeFile::Wedge { axis, .. }
+        | ToolShapeFile::FlatPunch { axis, .. } => Some(*axis),
+        ToolShapeFile::Polygon { axis, .. } | ToolShapeFile::Cylinder { axis, .. } => *axis,
+    };
+    match given {
+        Some(a) => {
+            c.finite_point(&format!("{f}.shape.axis"), a)?;
+            tl::unit(a)
+                .ok_or_else(|| c.err(format!("{f}.shape.axis"), "expected a non-zero direction"))
+        }
+        None => tl::unit(motion.direction()).ok_or_else(|| {
+            c.err(
+                format!("{f}.shape.axis"),
+                "the motion never moves the tool, so it gives no axis: give `axis`",
+            )
+        }),
+    }
+}
+
+/// Checks the numbers of `tools[i].shape`: finite points; positive sizes; a bevel angle in
+/// (0, 90) deg and a strip longer than its bevel (d cot alpha); a wedge angle in (0, 180)
+/// deg, a thickness below the length's and a length beyond the flanks; a simple,
+/// non-degenerate polygon ([`tl::polygon_defect`]).
+fn tool_shape(c: &Checker, f: &str, s: &ToolShapeFile) -> Result<()> {
+    let fl = |k: &str| format!("{f}.shape.{k}");
+    let angle_in = |k: &str, v: f64, hi: f64| -> Result<f64> {
+        if v > 0.0 && v < hi {
+            Ok(v)
+        } else {
+            Err(c.err(fl(k), format!("expected degrees in (0, {hi}), found {v}")))
+        }
+    };
+    match s {
+        ToolShapeFile::Polygon { points, .. } => {
+            for (j, p) in points.iter().enumerate() {
+                c.finite_point(&fl(&format!("points[{j}]")), *p)?;
+            }
+            if let Some(m) = tl::polygon_defect(points) {
+                return Err(c.err(fl("points"), m));
+            }
+        }
+        ToolShapeFile::BevelNeedle {
+            tip,
+            diameter,
+            bevel_angle,
+            length,
+            ..
+        } => {
+            c.finite_point(&fl("tip"), *tip)?;
+            let d = c.positive(&fl("diameter"), *diameter)?;
+            let a = angle_in("bevel_angle", *bevel_angle, 90.0)?;
+            let l = c.positive(&fl("length"), *length)?;
+            let heel = d / a.to_radians().tan();
+            if l <= heel {
+                return Err(c.err(
+                    fl("length"),
+                    format!("{l:e} m is not longer than the bevel (d cot(alpha) = {heel:e} m)"),
+                ));
+            }
+        }
+        ToolShapeFile::Wedge {
+            tip,
+            angle,
+            length,
+            thickness,
+            ..
+        } => {
+            c.finite_point(&fl("tip"), *tip)?;
+            let a = angle_in("angle", *angle, 180.0)?;
+            let l = c.positive(&fl("length"), *length)?;
+            if let Some(w) = thickness {
+                let w = c.positive(&fl("thickness"), *w)?;
+                let flank = 0.5 * w / (0.5 * a.to_radians()).tan();
+                if l <= flank {
+                    return Err(c.err(
+                        fl("length"),
+                        format!("{l:e} m is not longer than the flanks ({flank:e} m to thickness {w:e} m)"),
+                    ));
+                }
+            }
+        }
+        ToolShapeFile::FlatPunch {
+            center,
+            width,
+            length,
+            ..
+        } => {
+            c.finite_point(&fl("center"), *center)?;
+            c.positive(&fl("width"), *width)?;
+            c.positive(&fl("length"), *length)?;
+        }
+        ToolShapeFile::Cylinder { center, radius, .. } => {
+            c.finite_point(&fl("center"), *center)?;
+            c.positive(&fl("radius"), *radius)?;
+        }
+    }
+    Ok(())
 }

@@ -251,6 +251,7 @@ pub fn rectangle_case(
             gmsh_timeout: 120.0,
         },
         solver,
+        tools: Vec::new(),
         propagation: Propagation {
             increment_length: 4.0 * h,
             criterion: Criterion::Mean,

@@ -47,6 +47,7 @@
 //! node u, v, a, x (flat), mass and 1/mass, plus the per-part force buffers. The bench
 //! prints the total (about 120 bytes per triangle on plate_92k).
 
+mod contact;
 mod kernel;
 mod setup;
 mod team;
@@ -58,6 +59,8 @@ use crate::error::{Error, Result};
 use crate::fem::cohesive::Bilinear;
 pub(crate) use crate::fem::loads::Prog;
 use crate::fem::material::{self, Lame};
+pub use contact::MAX_TOOLS;
+use contact::{ContactSet, ContactSums};
 use kernel::{CohElem, Kern, Part, Segment, TriGeo, TriScale, N_PARTS};
 
 /// Steps between two inversion checks of the linear elastic kernel.
@@ -78,8 +81,13 @@ pub struct StableStep {
     pub dt_cohesive: Option<f64>,
     /// Pair (mesh index) that sets `dt_cohesive`.
     pub cohesive_pair: Option<usize>,
-    /// Critical estimate: dt_bulk, or 1 / sqrt(1/dt_bulk^2 + 1/dt_cohesive^2) (stiffnesses
-    /// add at a node shared by both) \[s\].
+    /// min over the tool contact entries of 2 sqrt(m / k), k the penalty springs a node
+    /// can get (`contact.rs`) \[s\]; `None` without tools.
+    pub dt_contact: Option<f64>,
+    /// Node that sets `dt_contact`.
+    pub contact_node: Option<usize>,
+    /// Critical estimate: dt_bulk, or 1 / sqrt(1/dt_bulk^2 + 1/dt_cohesive^2 +
+    /// 1/dt_contact^2) (stiffnesses add at a node shared by them) \[s\].
     pub dt_critical: f64,
     /// Safety factor of the case \[-\].
     pub safety_factor: f64,
@@ -102,6 +110,16 @@ pub struct EnergyCounters {
     pub damping_work: f64,
     /// Energy of the initial condition E_0 (not supplied by W_ext) \[J\].
     pub initial_energy: f64,
+    /// Work of the tools, 1/2 (F_n + F_{n+1}) . (o_{n+1} - o_n) summed over steps and
+    /// tools (`contact.rs`) \[J\]. 0 without tools.
+    #[serde(default)]
+    pub tool_work: f64,
+    /// Work of the contact forces on the body's nodes \[J\].
+    #[serde(default)]
+    pub contact_work: f64,
+    /// Energy dissipated by friction between tools and body \[J\].
+    #[serde(default)]
+    pub friction_dissipated: f64,
 }
 
 /// Energies of the current state \[J\].
@@ -117,7 +135,17 @@ pub struct Energies {
     pub cohesive_elastic: f64,
     pub damping_work: f64,
     pub initial_energy: f64,
-    /// |W_ext + E_0 - (E_strain + E_kin + W_coh + E_coh + W_damp)| / max(...) \[-\].
+    /// Work of the tools W_tool \[J\] (0 without tools).
+    #[serde(default)]
+    pub tool_work: f64,
+    /// Friction dissipation W_fric \[J\].
+    #[serde(default)]
+    pub friction_dissipated: f64,
+    /// Penalty energy stored in the tool contact E_pen \[J\].
+    #[serde(default)]
+    pub contact_stored: f64,
+    /// |W_ext + W_tool + E_0 - (E_strain + E_kin + W_coh + E_coh + W_damp + W_fric +
+    /// E_pen)| / max(...) \[-\].
     pub balance_error: f64,
 }
 
@@ -240,6 +268,14 @@ pub struct Solver {
     trac_ranges: Vec<Range<usize>>,
     /// Per node chunk: sums of the last corrector.
     sums: Vec<team::ChunkSums>,
+    /// The tools and the free-surface entries (`contact.rs`); empty without tools.
+    contact: ContactSet,
+    /// Per node chunk: its contact entries.
+    contact_ranges: Vec<Range<usize>>,
+    /// Per tool: the force it exerts on the body at the last step \[N\].
+    tool_force: Vec<[f64; 2]>,
+    /// Stored penalty energy at the last step \[J\].
+    contact_stored: f64,
     threads: usize,
     failed: Option<String>,
 }
@@ -331,6 +367,7 @@ impl Solver {
             tr.u_prev = self.u[tr.dof];
             self.a[tr.dof] += tr.f_prev * self.inv_mass[tr.dof / 2];
         }
+        self.refresh_contact();
         for p in self.prescribed.iter_mut() {
             let m = self.mass[p.dof / 2];
             let ap = p.prog.a(t);
@@ -344,8 +381,38 @@ impl Solver {
                 .enumerate()
                 .map(|(i, v)| self.mass[i / 2] * v * v)
                 .sum::<f64>();
-        self.budget = (self.counters.external_work + self.counters.initial_energy).max(0.0);
+        self.budget = self.supplied().max(0.0);
         Ok(())
+    }
+
+    /// W_ext + W_tool + E_0 \[J\].
+    fn supplied(&self) -> f64 {
+        let c = &self.counters;
+        c.external_work + c.tool_work + c.initial_energy
+    }
+
+    /// The tool contact forces at the current u and t added to the accelerations, without
+    /// advancing the friction state: each entry's last force and displacement, each tool's
+    /// force and the stored penalty energy set (the start of the work sums).
+    fn refresh_contact(&mut self) {
+        let offs = contact::offsets(&self.contact.tools, self.time);
+        let mut sums = ContactSums::default();
+        for e in self.contact.nodes.iter_mut() {
+            let mut probe = *e;
+            let k = e.tool as usize;
+            let tool = &self.contact.tools[k];
+            let f = contact::entry_force(&mut probe, tool, &self.x, &self.u, offs[k], &mut sums);
+            let i = e.node as usize;
+            e.f_prev = f;
+            e.u_prev = [self.u[2 * i], self.u[2 * i + 1]];
+            for c in 0..2 {
+                sums.force[k][c] += f[c];
+                self.a[2 * i + c] += f[c] * self.inv_mass[i];
+            }
+        }
+        self.contact_stored = sums.stored;
+        let n = self.contact.tools.len();
+        self.tool_force = sums.force[..n].to_vec();
     }
 
     /// A static snapshot: every velocity zero, the prescribed nodes' too (their programme
@@ -359,7 +426,7 @@ impl Solver {
     /// static start, declares the work that brought it there).
     pub fn set_counters(&mut self, c: EnergyCounters) {
         self.counters = c;
-        self.budget = (c.external_work + c.initial_energy).max(0.0);
+        self.budget = self.supplied().max(0.0);
     }
 
     /// Declare the present state the initial condition of an energy balance: zero the
@@ -367,7 +434,7 @@ impl Solver {
     pub fn reset_energy_reference(&mut self) {
         self.counters = EnergyCounters::default();
         let e = self.energies();
-        self.counters.initial_energy = e.strain + e.kinetic + e.cohesive_elastic;
+        self.counters.initial_energy = e.strain + e.kinetic + e.cohesive_elastic + e.contact_stored;
         self.budget = self.counters.initial_energy;
     }
 
@@ -495,6 +562,8 @@ impl Solver {
             segs: &self.segs,
             presc_ranges: &self.presc_ranges,
             trac_ranges: &self.trac_ranges,
+            contact_ranges: &self.contact_ranges,
+            tools: &self.contact.tools,
             kern: self.kern,
             law: self.law,
             alpha: self.alpha,
@@ -509,6 +578,7 @@ impl Solver {
             parts: self.parts.as_mut_ptr(),
             presc: self.prescribed.as_mut_ptr(),
             trac: self.tractions.as_mut_ptr(),
+            contact: self.contact.nodes.as_mut_ptr(),
             sums: self.sums.as_mut_ptr(),
         };
         let ctl = team::Control::new();
@@ -521,6 +591,7 @@ impl Solver {
             &mut self.kinetic,
             &mut self.budget,
         );
+        let (tool_force, contact_stored) = (&mut self.tool_force, &mut self.contact_stored);
         std::thread::scope(|scope| {
             for k in 1..t {
                 let (f, r, c, b) = (&fixed, &raw, &ctl, &bar);
@@ -554,14 +625,21 @@ impl Solver {
                     counters.cohesive_dissipated += p.dissipated;
                 }
                 let (mut ke2, mut dp2) = (0.0, 0.0);
+                let mut cs = ContactSums::default();
                 for c in sums {
                     ke2 += c.ke2;
                     dp2 += c.dp2;
                     counters.external_work += c.w_ext;
+                    cs.add(&c.contact);
+                }
+                if !tool_force.is_empty() {
+                    contact::account(fixed.tools, (t0, t1), &cs, tool_force, counters);
+                    *contact_stored = cs.stored;
                 }
                 counters.damping_work += fixed.alpha * dp2 * dt;
                 *kinetic = 0.5 * ke2;
-                *budget = budget.max(counters.external_work + counters.initial_energy);
+                *budget = budget
+                    .max(counters.external_work + counters.tool_work + counters.initial_energy);
                 if !(min_j > 0.0) {
                     stop = Some(Stop::Inverted);
                 } else if !kinetic.is_finite() {
@@ -748,9 +826,14 @@ impl Solver {
             }
         }
         let c = self.counters;
-        let supplied = c.external_work + c.initial_energy;
-        let held =
-            strain + self.kinetic + c.cohesive_dissipated + cohesive_elastic + c.damping_work;
+        let supplied = self.supplied();
+        let held = strain
+            + self.kinetic
+            + c.cohesive_dissipated
+            + cohesive_elastic
+            + c.damping_work
+            + c.friction_dissipated
+            + self.contact_stored;
         let scale = supplied.abs().max(held.abs()).max(f64::MIN_POSITIVE);
         Energies {
             external_work: c.external_work,
@@ -760,6 +843,9 @@ impl Solver {
             cohesive_elastic,
             damping_work: c.damping_work,
             initial_energy: c.initial_energy,
+            tool_work: c.tool_work,
+            friction_dissipated: c.friction_dissipated,
+            contact_stored: self.contact_stored,
             balance_error: (supplied - held).abs() / scale,
         }
     }
@@ -920,5 +1006,22 @@ impl Solver {
     /// Thickness \[m\].
     pub fn thickness(&self) -> f64 {
         self.thickness
+    }
+    /// Per tool (case order): the force it exerts on the body at the last step \[N\]
+    /// (the force that drives it).
+    pub fn tool_forces(&self) -> &[[f64; 2]] {
+        &self.tool_force
+    }
+    /// Per tool: its offset from the start position at the current time \[m\].
+    pub fn tool_offsets(&self) -> Vec<[f64; 2]> {
+        self.contact
+            .tools
+            .iter()
+            .map(|t| t.offset(self.time))
+            .collect()
+    }
+    /// Number of free-surface contact entries (nodes x tools).
+    pub fn n_contact_entries(&self) -> usize {
+        self.contact.nodes.len()
     }
 }

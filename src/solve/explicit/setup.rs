@@ -7,7 +7,8 @@
 //! 4. [`Cohesive::place`]: a cohesive element on every cohesive crack pair, in the part of
 //!    its lowest node (which widens that part's node range), and the cohesive stable step;
 //! 5. [`size_force_buffers`], then the node chunks and their segments ([`kernel::segments`]);
-//! 6. [`stable_step`]: the step from the bulk and cohesive estimates;
+//! 6. the tool contact entries (`contact.rs`) and [`stable_step`]: the step from the
+//!    bulk, cohesive and contact estimates;
 //! 7. the loads ([`crate::fem::loads::map_loads`]): [`Dirichlet::new`] (the prescribed
 //!    dofs, and per boundary piece its entries) and [`traction_dofs`] (nodal forces of the
 //!    edge tractions);
@@ -17,6 +18,7 @@
 
 use std::ops::Range;
 
+use super::contact::ContactSet;
 use super::kernel::{self, CohElem, Kern, Part, TriGeo, TriScale, N_PARTS};
 use super::{team, EnergyCounters, Prescribed, Solver, StableStep, TractionDof};
 use crate::case::{Case, MaterialModel};
@@ -52,12 +54,19 @@ impl Solver {
         let mut segs = kernel::segments(&parts, nd, chunk);
         segs.resize(N_PARTS.max(segs.len()), Vec::new());
         let n_chunks = segs.len();
-        let stable = stable_step(case, &tris, &coh);
+        let contact = ContactSet::build(mesh, case);
+        let stable = stable_step(case, &tris, &coh, contact.dt(&tris.mass));
         let loads = map_loads(mesh, case)?;
         let Dirichlet { prescribed, groups } = Dirichlet::new(&loads);
         let tractions = traction_dofs(mesh, &loads, t);
         let presc_ranges = by_chunk(prescribed.iter().map(|p| p.dof).collect(), n_chunks, chunk);
         let trac_ranges = by_chunk(tractions.iter().map(|t| t.dof).collect(), n_chunks, chunk);
+        let contact_ranges = by_chunk(
+            contact.nodes.iter().map(|e| 2 * e.node as usize).collect(),
+            n_chunks,
+            chunk,
+        );
+        let n_tools = contact.tools.len();
         let mut s = Solver {
             n_nodes: n,
             x: mesh.nodes.iter().flat_map(|p| [p[0], p[1]]).collect(),
@@ -95,6 +104,10 @@ impl Solver {
             sums: vec![team::ChunkSums::default(); n_chunks],
             presc_ranges,
             trac_ranges,
+            contact,
+            contact_ranges,
+            tool_force: vec![[0.0; 2]; n_tools],
+            contact_stored: 0.0,
             threads: 1,
             failed: None,
         };
@@ -357,19 +370,35 @@ fn size_force_buffers(parts: &mut [Part], range: &[(usize, usize)]) {
     }
 }
 
-/// Step 6: the stable step (see [`StableStep`]) from the bulk and cohesive estimates and
-/// the case's safety factor, mass scaling and damping.
-fn stable_step(case: &Case, tris: &Triangles, coh: &Cohesive) -> StableStep {
+/// Step 6: the stable step (see [`StableStep`]) from the bulk, cohesive and tool contact
+/// (`contact`: step and node) estimates and the case's safety factor, mass scaling and
+/// damping.
+fn stable_step(
+    case: &Case,
+    tris: &Triangles,
+    coh: &Cohesive,
+    contact: Option<(f64, usize)>,
+) -> StableStep {
     let (dt_bulk, dt_coh) = (tris.dt_bulk, coh.dt);
-    let dt_critical = match coh.pair {
-        Some(_) => 1.0 / (1.0 / (dt_bulk * dt_bulk) + 1.0 / (dt_coh * dt_coh)).sqrt(),
-        None => dt_bulk,
+    let mut inv2 = 1.0 / (dt_bulk * dt_bulk);
+    if coh.pair.is_some() {
+        inv2 += 1.0 / (dt_coh * dt_coh);
+    }
+    if let Some((dc, _)) = contact {
+        inv2 += 1.0 / (dc * dc);
+    }
+    let dt_critical = if coh.pair.is_none() && contact.is_none() {
+        dt_bulk
+    } else {
+        1.0 / inv2.sqrt()
     };
     StableStep {
         dt_bulk,
         bulk_element: tris.bulk_element,
         dt_cohesive: coh.pair.map(|_| dt_coh),
         cohesive_pair: coh.pair,
+        dt_contact: contact.map(|c| c.0),
+        contact_node: contact.map(|c| c.1),
         dt_critical,
         safety_factor: case.solver.safety_factor,
         dt: case.solver.safety_factor * dt_critical,

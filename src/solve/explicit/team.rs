@@ -20,6 +20,7 @@
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 
+use super::contact::{self, ContactNode, ContactSums, ToolRt};
 use super::kernel::{self, Kern, Part, Segment, TriGeo, TriScale, N_PARTS};
 use super::{Prescribed, TractionDof};
 use crate::fem::cohesive::Bilinear;
@@ -71,6 +72,8 @@ pub(crate) struct ChunkSums {
     pub dp2: f64,
     /// External work of the step on the chunk's prescribed and traction dofs \[J\].
     pub w_ext: f64,
+    /// The chunk's tool contact ([`contact::chunk_pass`]).
+    pub contact: ContactSums,
 }
 
 /// Read-only data of the step.
@@ -85,6 +88,9 @@ pub(crate) struct Fixed<'a> {
     pub segs: &'a [Vec<Segment>],
     pub presc_ranges: &'a [Range<usize>],
     pub trac_ranges: &'a [Range<usize>],
+    /// Per node chunk, its range of contact entries.
+    pub contact_ranges: &'a [Range<usize>],
+    pub tools: &'a [ToolRt],
     pub kern: Kern,
     pub law: Bilinear,
     pub alpha: f64,
@@ -103,6 +109,7 @@ pub(crate) struct Raw {
     pub parts: *mut Part,
     pub presc: *mut Prescribed,
     pub trac: *mut TractionDof,
+    pub contact: *mut ContactNode,
     pub sums: *mut ChunkSums,
 }
 
@@ -184,15 +191,17 @@ pub(crate) unsafe fn phase_b(f: &Fixed, r: &Raw, ctl: &Control, own: Range<usize
     }
 }
 
-/// Phase C on the owned chunks: corrector, tractions, prescribed v and a, reactions and
-/// external work.
+/// Phase C on the owned chunks: corrector, tractions, tool contact, prescribed v and a,
+/// reactions and external work.
 ///
 /// # Safety
-/// Parts are read by everybody and written by nobody; chunk k of u (read), v, a, its
-/// prescribed and traction entries and its sums are touched by its owner only.
+/// Parts and u are read by everybody and written by nobody; chunk k of v, a, its
+/// prescribed, traction and contact entries and its sums are touched by its owner only.
 pub(crate) unsafe fn phase_c(f: &Fixed, r: &Raw, ctl: &Control, own: Range<usize>) {
     let (t0, t1) = ctl.times();
     let parts = std::slice::from_raw_parts(r.parts as *const Part, N_PARTS);
+    let u_all = std::slice::from_raw_parts(r.u as *const f64, f.nd);
+    let offsets = contact::offsets(f.tools, t1);
     let hdt = 0.5 * f.dt;
     for k in own {
         let (c0, c1) = chunk_range(f, k);
@@ -216,6 +225,16 @@ pub(crate) unsafe fn phase_c(f: &Fixed, r: &Raw, ctl: &Control, own: Range<usize
             t.f_prev = f1;
             t.u_prev = u[d];
         }
+        let cr = &f.contact_ranges[k];
+        let cs = contact::chunk_pass(
+            std::slice::from_raw_parts_mut(r.contact.add(cr.start), cr.len()),
+            f.tools,
+            &offsets,
+            (f.x, u_all),
+            (&mut *v, &mut *a, c0),
+            (f.mass, f.inv_mass, hdt),
+            &mut ke2,
+        );
         let pr = &f.presc_ranges[k];
         for p in std::slice::from_raw_parts_mut(r.presc.add(pr.start), pr.len()) {
             let d = p.dof - c0;
@@ -231,7 +250,12 @@ pub(crate) unsafe fn phase_c(f: &Fixed, r: &Raw, ctl: &Control, own: Range<usize
             }
             p.reaction = r1;
         }
-        *r.sums.add(k) = ChunkSums { ke2, dp2, w_ext };
+        *r.sums.add(k) = ChunkSums {
+            ke2,
+            dp2,
+            w_ext,
+            contact: cs,
+        };
     }
 }
 

@@ -1,0 +1,479 @@
+//! Contact between the body and a rigid tool: penalty normal contact and regularised
+//! Coulomb friction, node to segment, in the current configuration (the law; the explicit
+//! solver applies it every step in `solve/explicit/contact.rs`, the static solves through
+//! [`crate::solve::contact`]).
+//!
+//! # Geometry
+//! The tool's outline is fixed in its own frame ([`ToolGeometry`], the start position)
+//! and displaced by the motion's offset o(t); a body point at x is at x_l = x - o in that
+//! frame. [`ToolGeometry::project`] finds the closest point c of the outline to x_l and
+//! whether x_l is inside; the outward normal n at c points from the tool to x_l for an
+//! outside point and from x_l to c for an inside one (c - x_l over its length):
+//!
+//! ```text
+//!           tool                 n (outward)
+//!      ------------ c ------     ^
+//!                   |  g         |     a body node x_l inside the tool, penetration
+//!                   x_l                g = |c - x_l|, pushed along +n
+//! ```
+//!
+//! # Normal contact (penalty)
+//! A body node of tributary area A \[m^2\] (half its free-surface edges' reference length x
+//! thickness) inside the tool by g \[m\] gets the force f_n = k_n A g \[N\] along n
+//! (k_n \[Pa/m\] the penalty per unit area: a pressure p penetrates p / k_n). Stored energy
+//! 1/2 k_n A g^2.
+//!
+//! # Friction (regularised Coulomb, elastic stick and slip)
+//! Penalty regularisation of Coulomb's law (Wriggers, Computational Contact Mechanics, 2nd
+//! ed. 2006, sec. 5.2.2, the return mapping of box 5.1 in one dimension): a node that
+//! touches the tool is given an anchor a, its contact point in the tool frame when it
+//! touched. With the tangent t = (-n_y, n_x) and the slip s = (c - a) . t \[m\] (how far it
+//! has slid along the tool since):
+//!
+//! ```text
+//!   trial   f_t = -k_t A s                           k_t the tangential penalty [Pa/m]
+//!   stick   |f_t| <= mu f_n:   f_t as is
+//!   slip    |f_t| >  mu f_n:   f_t = -mu f_n sign(s), the anchor follows:
+//!                              a <- c - s_e t,  s_e = mu f_n / (k_t A) sign(s)
+//!           dissipated: mu f_n (|s| - |s_e|)  (the force times the slip of the step)
+//! ```
+//!
+//! The stick spring stores 1/2 k_t A s_e^2. A node that leaves the tool loses its anchor.
+//!
+//! # Vertex to edge (the second pass)
+//! A sharp corner of the tool (interior angle below 180 deg) can enter the body between two
+//! surface nodes without any node inside the tool. [`vertex_penetration`] finds, for such a
+//! vertex v, the free-surface edge (p_a, p_b) (body on its left) it is inside of by the
+//! smallest depth d = (v - p_a) . n_in (n_in the edge's inward normal, 0 < d < the edge's
+//! length, v projecting onto the edge at xi in [0, 1]); the edge is pushed along n_in by
+//! k_n A_e d, A_e = half the edge's reference length x thickness, shared (1 - xi, xi)
+//! between its nodes (frictionless). Together the two passes are the two-pass
+//! node-to-segment contact.
+
+use crate::case::{Point, Tool, ToolShape};
+
+/// A tool outline prepared for the hot loop (tool frame, the start position) \[m\].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ToolGeometry {
+    /// Polygon vertices (counter-clockwise); empty for a circle.
+    verts: Vec<Point>,
+    /// Per edge i (verts\[i\] -> verts\[i+1\]): direction d_i and 1 / |d_i|^2.
+    edges: Vec<(Point, f64)>,
+    /// Indices of the convex vertices (interior angle below 180 deg).
+    convex: Vec<usize>,
+    /// Circle: centre and radius.
+    circle: Option<(Point, f64)>,
+    /// Bounding box (lo, hi) \[m\].
+    pub bbox: (Point, Point),
+}
+
+/// The closest point of a tool outline to a point x_l (tool frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Projection {
+    /// x_l is strictly inside the tool.
+    pub inside: bool,
+    /// Closest point c of the outline (tool frame) \[m\].
+    pub point: Point,
+    /// Unit outward normal at c (module doc).
+    pub normal: Point,
+    /// |c - x_l| \[m\]: the penetration of an inside point.
+    pub distance: f64,
+}
+
+impl ToolGeometry {
+    /// The outline of `tool` in its own frame.
+    pub fn new(tool: &Tool) -> ToolGeometry {
+        match &tool.shape {
+            ToolShape::Circle { center, radius } => ToolGeometry {
+                verts: Vec::new(),
+                edges: Vec::new(),
+                convex: Vec::new(),
+                circle: Some((*center, *radius)),
+                bbox: (
+                    [center[0] - radius, center[1] - radius],
+                    [center[0] + radius, center[1] + radius],
+                ),
+            },
+            ToolShape::Polygon { points } => {
+                let n = points.len();
+                let edges = (0..n)
+                    .map(|i| {
+                        let (a, b) = (points[i], points[(i + 1) % n]);
+                        let d = [b[0] - a[0], b[1] - a[1]];
+                        (d, 1.0 / (d[0] * d[0] + d[1] * d[1]))
+                    })
+                    .collect::<Vec<_>>();
+                let convex = (0..n)
+                    .filter(|&i| {
+                        let (dp, dn) = (edges[(i + n - 1) % n].0, edges[i].0);
+                        dp[0] * dn[1] - dp[1] * dn[0] > 0.0
+                    })
+                    .collect();
+                let mut lo = [f64::INFINITY; 2];
+                let mut hi = [f64::NEG_INFINITY; 2];
+                for p in points {
+                    for k in 0..2 {
+                        lo[k] = lo[k].min(p[k]);
+                        hi[k] = hi[k].max(p[k]);
+                    }
+                }
+                ToolGeometry {
+                    verts: points.clone(),
+                    edges,
+                    convex,
+                    circle: None,
+                    bbox: (lo, hi),
+                }
+            }
+        }
+    }
+
+    /// Whether `x` (tool frame) lies in the bounding box \[m\].
+    #[inline(always)]
+    pub fn in_bbox(&self, x: Point) -> bool {
+        let (lo, hi) = self.bbox;
+        x[0] > lo[0] && x[0] < hi[0] && x[1] > lo[1] && x[1] < hi[1]
+    }
+
+    /// The convex vertices (tool frame) \[m\].
+    pub fn convex_vertices(&self) -> impl Iterator<Item = Point> + '_ {
+        self.convex.iter().map(|&i| self.verts[i])
+    }
+
+    /// Closest point of the outline to `x` (tool frame) and whether `x` is inside (module
+    /// doc). Allocation-free: one pass over the edges (crossing number and distance).
+    #[inline]
+    pub fn project(&self, x: Point) -> Projection {
+        self.project_facing(x, [0.0, 0.0])
+    }
+
+    /// [`ToolGeometry::project`] for a body node whose free surface has the outward
+    /// normal `n_s` (zero: unknown): the closest point is sought on the edges that face the
+    /// body there (outward normal n_e with n_e . n_s < 0), so a node is pushed back to its
+    /// own side of the tool. Without it a node on a crack face inside a thin wedge would be
+    /// pushed through the nearest flank, which for a node on the wedge's axis is either
+    /// one, and both faces of the crack to the same side:
+    ///
+    /// ```text
+    ///        \   |   /      wedge flanks; the crack faces coincide on the axis
+    ///         \  |  /       node of the left face (n_s -> +x): pushed out of the left flank
+    ///          \ | /        node of the right face (n_s -> -x): out of the right flank
+    ///           \|/
+    /// ```
+    ///
+    /// Edges that face no way (n_s zero) or none facing: the closest edge of all.
+    #[inline]
+    pub fn project_facing(&self, x: Point, n_s: Point) -> Projection {
+        if let Some((c, r)) = self.circle {
+            let v = [x[0] - c[0], x[1] - c[1]];
+            let l = (v[0] * v[0] + v[1] * v[1]).sqrt();
+            let n = if l > 0.0 {
+                [v[0] / l, v[1] / l]
+            } else {
+                [0.0, 1.0]
+            };
+            return Projection {
+                inside: l < r,
+                point: [c[0] + r * n[0], c[1] + r * n[1]],
+                normal: n,
+                distance: (r - l).abs(),
+            };
+        }
+        let n = self.verts.len();
+        let mut inside = false;
+        let (mut best, mut best_pt) = (f64::INFINITY, x);
+        let (mut best_f, mut best_f_pt) = (f64::INFINITY, x);
+        for i in 0..n {
+            let a = self.verts[i];
+            let (d, inv) = self.edges[i];
+            let b = [a[0] + d[0], a[1] + d[1]];
+            if (a[1] > x[1]) != (b[1] > x[1]) {
+                let xc = a[0] + (x[1] - a[1]) * d[0] / d[1];
+                if x[0] < xc {
+                    inside = !inside;
+                }
+            }
+            let s = (((x[0] - a[0]) * d[0] + (x[1] - a[1]) * d[1]) * inv).clamp(0.0, 1.0);
+            let p = [a[0] + s * d[0], a[1] + s * d[1]];
+            let dd = (x[0] - p[0]).powi(2) + (x[1] - p[1]).powi(2);
+            if dd < best {
+                best = dd;
+                best_pt = p;
+            }
+            // outward normal of a counter-clockwise edge: (d_y, -d_x) / |d|
+            if d[1] * n_s[0] - d[0] * n_s[1] < 0.0 && dd < best_f {
+                best_f = dd;
+                best_f_pt = p;
+            }
+        }
+        if best_f.is_finite() {
+            best = best_f;
+            best_pt = best_f_pt;
+        }
+        let dist = best.sqrt();
+        let v = if inside {
+            [best_pt[0] - x[0], best_pt[1] - x[1]]
+        } else {
+            [x[0] - best_pt[0], x[1] - best_pt[1]]
+        };
+        let normal = if dist > 0.0 {
+            [v[0] / dist, v[1] / dist]
+        } else {
+            self.edge_normal(x)
+        };
+        Projection {
+            inside,
+            point: best_pt,
+            normal,
+            distance: dist,
+        }
+    }
+
+    /// Outward normal of the edge nearest to `x` (for a point exactly on the outline).
+    #[cold]
+    fn edge_normal(&self, x: Point) -> Point {
+        let mut best = (f64::INFINITY, [0.0, 1.0]);
+        for (i, &a) in self.verts.iter().enumerate() {
+            let (d, inv) = self.edges[i];
+            let s = (((x[0] - a[0]) * d[0] + (x[1] - a[1]) * d[1]) * inv).clamp(0.0, 1.0);
+            let dd = (x[0] - a[0] - s * d[0]).powi(2) + (x[1] - a[1] - s * d[1]).powi(2);
+            if dd < best.0 {
+                let l = inv.sqrt();
+                best = (dd, [d[1] * l, -d[0] * l]);
+            }
+        }
+        best.1
+    }
+}
+
+/// The contact law of one tool: penalties per unit area \[Pa/m\] and friction \[-\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactLaw {
+    pub k_normal: f64,
+    pub k_tangent: f64,
+    pub mu: f64,
+}
+
+impl ContactLaw {
+    pub fn new(tool: &Tool) -> ContactLaw {
+        ContactLaw {
+            k_normal: tool.contact.penalty,
+            k_tangent: tool.contact.tangential_penalty,
+            mu: tool.friction,
+        }
+    }
+}
+
+/// The friction state of one body node against one tool.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct NodeContact {
+    /// In contact (the anchor is valid).
+    pub engaged: bool,
+    /// Anchor in the tool frame (module doc) \[m\].
+    pub anchor: Point,
+}
+
+/// What one node's contact gives.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ContactForce {
+    /// Force on the body node \[N\] (the tool gets the opposite).
+    pub force: Point,
+    /// Normal force f_n >= 0 \[N\].
+    pub normal: f64,
+    /// Tangential (friction) force on the node along t \[N\].
+    pub tangential: f64,
+    /// Stored penalty energy \[J\].
+    pub stored: f64,
+    /// Energy dissipated by slip in this evaluation \[J\].
+    pub dissipated: f64,
+}
+
+/// The contact force of a body node of tributary area `area` \[m^2\] inside the tool
+/// (`p.inside`), and its friction state updated (module doc). Returns the zero force (and
+/// disengages) for a node outside.
+#[inline]
+pub fn node_contact(
+    law: &ContactLaw,
+    area: f64,
+    p: &Projection,
+    state: &mut NodeContact,
+) -> ContactForce {
+    if !p.inside {
+        state.engaged = false;
+        return ContactForce::default();
+    }
+    let n = p.normal;
+    let f_n = law.k_normal * area * p.distance;
+    let mut out = ContactForce {
+        force: [f_n * n[0], f_n * n[1]],
+        normal: f_n,
+        stored: 0.5 * f_n * p.distance,
+        ..ContactForce::default()
+    };
+    if law.mu <= 0.0 {
+        state.engaged = true;
+        state.anchor = p.point;
+        return out;
+    }
+    if !state.engaged {
+        state.engaged = true;
+        state.anchor = p.point;
+    }
+    let t = [-n[1], n[0]];
+    let s = (p.point[0] - state.anchor[0]) * t[0] + (p.point[1] - state.anchor[1]) * t[1];
+    let kt = law.k_tangent * area;
+    let limit = law.mu * f_n;
+    let mut f_t = -kt * s;
+    let mut s_e = s;
+    if f_t.abs() > limit {
+        s_e = limit / kt * s.signum();
+        f_t = -limit * s.signum();
+        out.dissipated = limit * (s.abs() - s_e.abs());
+        state.anchor = [p.point[0] - s_e * t[0], p.point[1] - s_e * t[1]];
+    }
+    out.tangential = f_t;
+    out.stored += 0.5 * kt * s_e * s_e;
+    out.force[0] += f_t * t[0];
+    out.force[1] += f_t * t[1];
+    out
+}
+
+/// A tool vertex inside the body through a free-surface edge (module doc, second pass).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VertexPenetration {
+    /// Depth d \[m\].
+    pub depth: f64,
+    /// Where the vertex projects on the edge, xi in \[0, 1\] from p_a.
+    pub xi: f64,
+    /// Inward unit normal of the edge: the direction the edge is pushed.
+    pub normal: Point,
+}
+
+/// Penetration of the vertex `v` through the edge `pa -> pb` (current positions, body on
+/// its left) \[m\], if `v` projects onto it and lies inside by 0 < d < the edge's length.
+#[inline]
+pub fn vertex_penetration(v: Point, pa: Point, pb: Point) -> Option<VertexPenetration> {
+    let e = [pb[0] - pa[0], pb[1] - pa[1]];
+    let l2 = e[0] * e[0] + e[1] * e[1];
+    if !(l2 > 0.0) {
+        return None;
+    }
+    let w = [v[0] - pa[0], v[1] - pa[1]];
+    let xi = (w[0] * e[0] + w[1] * e[1]) / l2;
+    if !(0.0..=1.0).contains(&xi) {
+        return None;
+    }
+    let l = l2.sqrt();
+    let n_in = [-e[1] / l, e[0] / l];
+    let depth = w[0] * n_in[0] + w[1] * n_in[1];
+    (depth > 0.0 && depth < l).then_some(VertexPenetration {
+        depth,
+        xi,
+        normal: n_in,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::tools::{ToolContact, ToolMotion};
+    use crate::case::ToolShapeFile;
+
+    fn square_tool() -> ToolGeometry {
+        let t = Tool {
+            name: "t".into(),
+            shape: ToolShape::Polygon {
+                points: vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]],
+            },
+            axis: [0.0, -1.0],
+            tip: [1.0, 0.0],
+            motion: ToolMotion::Velocity {
+                velocity: [0.0, -1.0],
+                ramp_time: 1.0,
+            },
+            friction: 0.0,
+            contact: ToolContact {
+                penalty: 1.0,
+                tangential_penalty: 1.0,
+                start_tolerance: 0.0,
+                mesh_size: 1.0,
+                mesh_radius: 1.0,
+                lookahead: 1.0,
+            },
+            generator: ToolShapeFile::Polygon {
+                points: vec![],
+                axis: None,
+            },
+        };
+        ToolGeometry::new(&t)
+    }
+
+    #[test]
+    fn the_projection_finds_the_nearest_face_and_its_outward_normal() {
+        let g = square_tool();
+        // a node whose surface faces +y is pushed out of the bottom face, though nearer
+        // the left one; facing +x (nothing faces it but the left face), out of the left
+        let f = g.project_facing([0.1, 0.3], [0.0, 1.0]);
+        assert!(f.inside && f.point == [0.1, 0.0], "{f:?}");
+        let l = g.project_facing([0.1, 0.3], [1.0, 0.0]);
+        let near = |a: Point, b: Point| (a[0] - b[0]).abs() + (a[1] - b[1]).abs() < 1e-14;
+        assert!(
+            near(l.point, [0.0, 0.3]) && near(l.normal, [-1.0, 0.0]),
+            "{l:?}"
+        );
+        let p = g.project([0.5, 0.2]);
+        assert!(p.inside);
+        assert!((p.distance - 0.2).abs() < 1e-15);
+        assert_eq!(p.point, [0.5, 0.0]);
+        assert!((p.normal[1] + 1.0).abs() < 1e-15, "{:?}", p.normal);
+        let q = g.project([2.5, 1.5]);
+        assert!(!q.inside);
+        assert_eq!(q.point, [2.0, 1.0]);
+        assert_eq!(g.convex_vertices().count(), 4);
+    }
+
+    #[test]
+    fn friction_sticks_below_mu_fn_and_slides_at_it_dissipating_force_times_slip() {
+        let law = ContactLaw {
+            k_normal: 100.0,
+            k_tangent: 100.0,
+            mu: 0.5,
+        };
+        let mut st = NodeContact::default();
+        // penetration 0.01 along -y face: f_n = 100 * 1 * 0.01 = 1 N, limit 0.5 N
+        let at = |x: f64| Projection {
+            inside: true,
+            point: [x, 0.0],
+            normal: [0.0, -1.0],
+            distance: 0.01,
+        };
+        let f0 = node_contact(&law, 1.0, &at(0.3), &mut st);
+        assert!(st.engaged && f0.tangential == 0.0);
+        // t = (-n_y, n_x) = (1, 0): slide 0.002 along +x: trial -0.2 N, stick
+        let f1 = node_contact(&law, 1.0, &at(0.302), &mut st);
+        assert!((f1.tangential + 0.2).abs() < 1e-12 && f1.dissipated == 0.0);
+        // slide to 0.31: trial -1 N > 0.5 N, slip; elastic slip 0.005, plastic 0.005
+        let f2 = node_contact(&law, 1.0, &at(0.31), &mut st);
+        assert!((f2.tangential + 0.5).abs() < 1e-12);
+        assert!(
+            (f2.dissipated - 0.5 * 0.005).abs() < 1e-12,
+            "{}",
+            f2.dissipated
+        );
+        assert!((st.anchor[0] - 0.305).abs() < 1e-12);
+        // back by 0.002: unloads elastically, no dissipation
+        let f3 = node_contact(&law, 1.0, &at(0.308), &mut st);
+        assert!((f3.tangential + 0.3).abs() < 1e-12 && f3.dissipated == 0.0);
+    }
+
+    #[test]
+    fn a_vertex_inside_an_edge_is_found_with_its_depth() {
+        // edge from (1, 0) to (0, 0): body on its left, i.e. below (y < 0)
+        let p = vertex_penetration([0.25, -0.1], [1.0, 0.0], [0.0, 0.0]).expect("inside");
+        assert!((p.depth - 0.1).abs() < 1e-15);
+        assert!((p.xi - 0.75).abs() < 1e-15);
+        assert!((p.normal[1] + 1.0).abs() < 1e-15);
+        assert!(vertex_penetration([0.25, 0.1], [1.0, 0.0], [0.0, 0.0]).is_none());
+        assert!(vertex_penetration([1.5, -0.1], [1.0, 0.0], [0.0, 0.0]).is_none());
+    }
+}

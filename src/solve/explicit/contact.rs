@@ -1,0 +1,381 @@
+//! Tool contact in the explicit step: the body's free-surface nodes against the case's
+//! rigid tools, with the law of [`crate::fem::contact`] (penalty normal force, regularised
+//! Coulomb friction, the vertex-to-edge second pass).
+//!
+//! Set-up ([`ContactSet::build`]): the free surface is every triangle edge that belongs to
+//! one triangle only (the outline, the holes and both crack faces); every node on it gets
+//! one [`ContactNode`] per tool, with its tributary area A = (L_prev + L_next) t / 2 and its
+//! two surface neighbours:
+//!
+//! ```text
+//!        body (on the left of each oriented surface edge, triangles counter-clockwise)
+//!   prev ────────► node ────────► next        A_prev = L_prev t / 2,  A_next = L_next t / 2
+//! ```
+//!
+//! The entries are sorted by node, so each node chunk of the team owns a range of them
+//! (like the traction dofs). In phase C each chunk evaluates its entries at u_{n+1} and
+//! the tool's offset o(t_{n+1}) and adds f / m to the acceleration and dt/2 f / m to the
+//! velocity (the same correction as an edge traction). A node's force depends only on its
+//! own position and its neighbours' (read-only in phase C), so the result does not depend
+//! on the thread count.
+//!
+//! Energies \[J\]: the work of the contact forces on the body, 1/2 (f_n + f_{n+1}) .
+//! (u_{n+1} - u_n) per entry; the tool's work, 1/2 (F_n + F_{n+1}) . (o_{n+1} - o_n) with
+//! F = sum of f (the force the tool exerts on the body, which is the force that drives a
+//! massless rigid tool); the friction dissipation; the stored penalty energy. For a
+//! frictionless conservative penalty, W_tool = W_body + E_penalty up to the trapezoid rule's
+//! error; the solver's balance uses W_tool as the energy supplied.
+//!
+//! Stable step: the penalty adds a spring k = max(k_n, k_t) A + k_n (A_prev + A_next) to a
+//! node of mass m (the vertex pass can push it through either edge), so
+//! dt_contact = min 2 sqrt(m / k) ([`ContactSet::dt`]).
+
+use crate::case::{Case, Point, ToolMotion};
+use crate::fem::contact::{
+    node_contact, vertex_penetration, ContactLaw, NodeContact, ToolGeometry,
+};
+use crate::mesh::Mesh;
+
+/// Most tools a case may have (the per-chunk sums are fixed-size).
+pub const MAX_TOOLS: usize = 4;
+
+/// No neighbour.
+const NONE: u32 = u32::MAX;
+
+/// One tool as the step reads it.
+#[derive(Debug, Clone)]
+pub(crate) struct ToolRt {
+    pub geo: ToolGeometry,
+    pub law: ContactLaw,
+    pub motion: ToolMotion,
+    /// Convex vertices in the tool frame \[m\].
+    pub corners: Vec<Point>,
+}
+
+impl ToolRt {
+    /// Offset of the tool from its start position at `t` \[m\].
+    #[inline]
+    pub fn offset(&self, t: f64) -> Point {
+        self.motion.offset(t)
+    }
+}
+
+/// One free-surface node against one tool (module doc).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ContactNode {
+    pub node: u32,
+    pub tool: u32,
+    /// Tributary area A \[m^2\].
+    pub area: f64,
+    /// Surface neighbours (or [`NONE`]) and half their edges' areas \[m^2\].
+    pub prev: u32,
+    pub next: u32,
+    pub a_prev: f64,
+    pub a_next: f64,
+    pub state: NodeContact,
+    /// Force on the node and its displacement at the last step \[N\], \[m\].
+    pub f_prev: Point,
+    pub u_prev: Point,
+}
+
+/// What one chunk's entries gave in a step.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct ContactSums {
+    /// Work of the contact forces on the body this step \[J\].
+    pub w_body: f64,
+    /// Friction dissipation this step \[J\].
+    pub dissipated: f64,
+    /// Stored penalty energy now \[J\].
+    pub stored: f64,
+    /// Per tool: the force it exerts on the body now \[N\].
+    pub force: [Point; MAX_TOOLS],
+}
+
+impl ContactSums {
+    pub fn add(&mut self, o: &ContactSums) {
+        self.w_body += o.w_body;
+        self.dissipated += o.dissipated;
+        self.stored += o.stored;
+        for k in 0..MAX_TOOLS {
+            self.force[k][0] += o.force[k][0];
+            self.force[k][1] += o.force[k][1];
+        }
+    }
+}
+
+/// The tools and the contact entries of a mesh.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ContactSet {
+    pub tools: Vec<ToolRt>,
+    /// Sorted by node.
+    pub nodes: Vec<ContactNode>,
+}
+
+impl ContactSet {
+    /// Reads the case's tools, the mesh's triangles and nodes and the thickness; writes the
+    /// entries of every free-surface node (module doc). Empty without tools.
+    pub fn build(mesh: &Mesh, case: &Case) -> ContactSet {
+        if case.tools.is_empty() {
+            return ContactSet::default();
+        }
+        let tools: Vec<ToolRt> = case
+            .tools
+            .iter()
+            .map(|t| {
+                let geo = ToolGeometry::new(t);
+                ToolRt {
+                    corners: geo.convex_vertices().collect(),
+                    geo,
+                    law: ContactLaw::new(t),
+                    motion: t.motion.clone(),
+                }
+            })
+            .collect();
+        let (prev, next) = surface_neighbours(mesh);
+        let t = case.thickness;
+        let half = |a: usize, b: u32| {
+            if b == NONE {
+                return 0.0;
+            }
+            let (p, q) = (mesh.nodes[a], mesh.nodes[b as usize]);
+            0.5 * ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt() * t
+        };
+        let mut nodes = Vec::new();
+        for i in 0..mesh.nodes.len() {
+            if prev[i] == NONE && next[i] == NONE {
+                continue;
+            }
+            let (a_prev, a_next) = (half(i, prev[i]), half(i, next[i]));
+            for k in 0..tools.len() {
+                nodes.push(ContactNode {
+                    node: i as u32,
+                    tool: k as u32,
+                    area: a_prev + a_next,
+                    prev: prev[i],
+                    next: next[i],
+                    a_prev,
+                    a_next,
+                    state: NodeContact::default(),
+                    f_prev: [0.0; 2],
+                    u_prev: [0.0; 2],
+                });
+            }
+        }
+        ContactSet { tools, nodes }
+    }
+
+    /// The contact stable step min 2 sqrt(m / k) over the entries (module doc) and the
+    /// node that sets it; `None` without entries.
+    pub fn dt(&self, mass: &[f64]) -> Option<(f64, usize)> {
+        let mut best: Option<(f64, usize)> = None;
+        for e in &self.nodes {
+            let law = &self.tools[e.tool as usize].law;
+            let k = law.k_normal.max(law.k_tangent) * e.area + law.k_normal * (e.a_prev + e.a_next);
+            let m = mass[e.node as usize];
+            if k > 0.0 && m > 0.0 {
+                let dt = 2.0 * (m / k).sqrt();
+                if best.is_none_or(|(b, _)| dt < b) {
+                    best = Some((dt, e.node as usize));
+                }
+            }
+        }
+        best
+    }
+}
+
+/// Per node, its predecessor and successor along the free surface ([`NONE`] if it has
+/// none): edge a -> b of a counter-clockwise triangle is on the surface when no triangle has
+/// b -> a. A node where the surface pinches (more than one edge each way) keeps the first
+/// found of each.
+fn surface_neighbours(mesh: &Mesh) -> (Vec<u32>, Vec<u32>) {
+    let n = mesh.nodes.len();
+    let mut edges: Vec<(u32, u32)> = mesh
+        .triangles
+        .iter()
+        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+        .collect();
+    edges.sort_unstable();
+    let mut prev = vec![NONE; n];
+    let mut next = vec![NONE; n];
+    for &(a, b) in &edges {
+        if edges.binary_search(&(b, a)).is_err() {
+            if next[a as usize] == NONE {
+                next[a as usize] = b;
+            }
+            if prev[b as usize] == NONE {
+                prev[b as usize] = a;
+            }
+        }
+    }
+    (prev, next)
+}
+
+/// Outward normal (not unit) of the free surface at the node of `e` (at `p`), from its
+/// neighbours' current positions: the right normal of x_next - x_prev (the body lies on
+/// the left, module doc); zero for a node without neighbours.
+#[inline(always)]
+fn surface_normal(e: &ContactNode, x: &[f64], u: &[f64], p: Point) -> Point {
+    let at = |j: u32| if j == NONE { p } else { pos(x, u, j as usize) };
+    let (a, b) = (at(e.prev), at(e.next));
+    [b[1] - a[1], -(b[0] - a[0])]
+}
+
+/// Current position of node `i` \[m\].
+#[inline(always)]
+fn pos(x: &[f64], u: &[f64], i: usize) -> Point {
+    [x[2 * i] + u[2 * i], x[2 * i + 1] + u[2 * i + 1]]
+}
+
+/// The force on the node of entry `e` \[N\] at displacements `u` (all nodes) and tool
+/// offset `off`, its friction state updated, and its share of the sums (stored energy and
+/// dissipation; the tool force is the caller's). First pass: the node inside the tool
+/// ([`node_contact`]); second pass: a convex tool vertex through the surface edge to
+/// `next` (this node is its start, weight 1 - xi, and holds the edge's stored energy) or
+/// from `prev` (this node is its end, weight xi).
+#[inline]
+pub(crate) fn entry_force(
+    e: &mut ContactNode,
+    tool: &ToolRt,
+    x: &[f64],
+    u: &[f64],
+    off: Point,
+    sums: &mut ContactSums,
+) -> Point {
+    let i = e.node as usize;
+    let p = pos(x, u, i);
+    let xl = [p[0] - off[0], p[1] - off[1]];
+    let mut f = [0.0; 2];
+    if tool.geo.in_bbox(xl) {
+        let pr = tool.geo.project_facing(xl, surface_normal(e, x, u, p));
+        let c = node_contact(&tool.law, e.area, &pr, &mut e.state);
+        f = c.force;
+        sums.stored += c.stored;
+        sums.dissipated += c.dissipated;
+    } else {
+        e.state.engaged = false;
+    }
+    if tool.corners.is_empty() {
+        return f;
+    }
+    let kn = tool.law.k_normal;
+    for (nb, a_e, start) in [(e.next, e.a_next, true), (e.prev, e.a_prev, false)] {
+        if nb == NONE {
+            continue;
+        }
+        let q = pos(x, u, nb as usize);
+        let (pa, pb) = if start { (p, q) } else { (q, p) };
+        for c in &tool.corners {
+            let v = [c[0] + off[0], c[1] + off[1]];
+            if let Some(vp) = vertex_penetration(v, pa, pb) {
+                let fe = kn * a_e * vp.depth;
+                let w = if start { 1.0 - vp.xi } else { vp.xi };
+                f[0] += w * fe * vp.normal[0];
+                f[1] += w * fe * vp.normal[1];
+                if start {
+                    sums.stored += 0.5 * fe * vp.depth;
+                }
+            }
+        }
+    }
+    f
+}
+
+/// Phase C's contact pass over the entries of one node chunk (dofs `c0..`): each entry's
+/// force at u_{n+1} and o(t1) (`offsets`, per tool) added to a and v of the chunk (`v`,
+/// `a` start at dof `c0`), the kinetic energy change added to `ke2`; returns the chunk's
+/// sums.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn chunk_pass(
+    entries: &mut [ContactNode],
+    tools: &[ToolRt],
+    offsets: &[Point; MAX_TOOLS],
+    (x, u): (&[f64], &[f64]),
+    (v, a, c0): (&mut [f64], &mut [f64], usize),
+    (mass, inv_mass, hdt): (&[f64], &[f64], f64),
+    ke2: &mut f64,
+) -> ContactSums {
+    let mut s = ContactSums::default();
+    for e in entries.iter_mut() {
+        let k = e.tool as usize;
+        let f = entry_force(e, &tools[k], x, u, offsets[k], &mut s);
+        let i = e.node as usize;
+        let un = [u[2 * i], u[2 * i + 1]];
+        s.w_body += 0.5
+            * ((e.f_prev[0] + f[0]) * (un[0] - e.u_prev[0])
+                + (e.f_prev[1] + f[1]) * (un[1] - e.u_prev[1]));
+        e.f_prev = f;
+        e.u_prev = un;
+        s.force[k][0] += f[0];
+        s.force[k][1] += f[1];
+        if f[0] == 0.0 && f[1] == 0.0 {
+            continue;
+        }
+        let (m, im) = (mass[i], inv_mass[i]);
+        for c in 0..2 {
+            let d = 2 * i + c - c0;
+            let v_old = v[d];
+            a[d] += f[c] * im;
+            v[d] += hdt * f[c] * im;
+            *ke2 += m * (v[d] * v[d] - v_old * v_old);
+        }
+    }
+    s
+}
+
+/// After a step from `t0` to `t1`: the tools' work 1/2 (F_n + F_{n+1}) . (o(t1) - o(t0))
+/// with F_n = `force` (the last step's, per tool; set to this step's), the work on the body
+/// and the friction dissipation added to `counters` (module doc).
+pub(crate) fn account(
+    tools: &[ToolRt],
+    (t0, t1): (f64, f64),
+    cs: &ContactSums,
+    force: &mut [Point],
+    counters: &mut super::EnergyCounters,
+) {
+    for (k, t) in tools.iter().enumerate().take(MAX_TOOLS) {
+        let (o0, o1) = (t.offset(t0), t.offset(t1));
+        let f1 = cs.force[k];
+        counters.tool_work += 0.5
+            * ((force[k][0] + f1[0]) * (o1[0] - o0[0]) + (force[k][1] + f1[1]) * (o1[1] - o0[1]));
+        force[k] = f1;
+    }
+    counters.contact_work += cs.w_body;
+    counters.friction_dissipated += cs.dissipated;
+}
+
+/// The tool offsets at `t`, per tool (zero past the last tool).
+pub(crate) fn offsets(tools: &[ToolRt], t: f64) -> [Point; MAX_TOOLS] {
+    let mut o = [[0.0; 2]; MAX_TOOLS];
+    for (k, tl) in tools.iter().enumerate().take(MAX_TOOLS) {
+        o[k] = tl.offset(t);
+    }
+    o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn two_triangles() -> Mesh {
+        // 3 --- 2
+        // | \   |
+        // |   \ |
+        // 0 --- 1
+        Mesh {
+            nodes: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+            triangles: vec![[0, 1, 3], [1, 2, 3]],
+            pairs: vec![],
+            groups: vec![],
+            tips: vec![],
+            twin: vec![0, 1, 2, 3],
+            crack_side: vec![0; 4],
+        }
+    }
+
+    #[test]
+    fn the_surface_runs_counter_clockwise_around_the_body() {
+        let (prev, next) = surface_neighbours(&two_triangles());
+        assert_eq!(next, vec![1, 2, 3, 0]);
+        assert_eq!(prev, vec![3, 0, 1, 2]);
+    }
+}
