@@ -55,6 +55,41 @@ pub(super) struct Checkpoint {
     pub(super) history_next_time: f64,
     /// Wall time of the run so far \[s\].
     pub(super) wall_s: f64,
+    /// Per tool of the case: its name and offset from the start position at the time of
+    /// `previous` \[m\] (the tool's state: it moves on from there). Empty without tools or
+    /// before the first solve; absent in older checkpoints.
+    #[serde(default)]
+    pub(super) tools: Vec<(String, [f64; 2])>,
+}
+
+/// The tools' positions at the time of `previous` (see [`Checkpoint::tools`]).
+pub(super) fn tool_positions(case: &Case, previous: Option<&Previous>) -> Vec<(String, [f64; 2])> {
+    let Some(p) = previous else {
+        return Vec::new();
+    };
+    case.tools
+        .iter()
+        .map(|t| (t.name.clone(), t.motion.offset(p.state.time)))
+        .collect()
+}
+
+impl Checkpoint {
+    /// The tools where the checkpoint left them are where their motion puts them at the
+    /// resumed time (the motion is a function of time, so the resumed run moves them on
+    /// exactly); an error if the checkpoint's record disagrees (an edited checkpoint).
+    pub(super) fn check_tools(&self, dir: &Path) -> Result<()> {
+        let now = tool_positions(&self.case, self.previous.as_ref());
+        if !self.tools.is_empty() && self.tools != now {
+            return Err(Error::PathFile {
+                path: dir.join(CHECKPOINT),
+                message: format!(
+                    "the tool positions it records ({:?}) are not where the tools' motion puts them at its time ({now:?})",
+                    self.tools
+                ),
+            });
+        }
+        Ok(())
+    }
 }
 
 impl Checkpoint {

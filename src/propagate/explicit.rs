@@ -67,6 +67,10 @@ impl Run<'_> {
             skip("the initial mesh has cohesive elements (their ramp-up is not elastic)");
             return Ok(());
         }
+        if !self.case.tools.is_empty() {
+            skip("the case has tools (the static field has no tool contact)");
+            return Ok(());
+        }
         if self.case.solver.damping > 0.0 {
             skip("damping is on (the ramp-up's damping work is not known statically)");
             return Ok(());
@@ -145,7 +149,10 @@ impl Run<'_> {
             if s.time() >= history.next_time {
                 let row = HistoryRow::sample(case, s, crack_length);
                 peak = peak.max(row.load_force.abs());
-                balance.push((row.energies.external_work, row.energies.balance_error));
+                balance.push((
+                    row.energies.external_work + row.energies.tool_work,
+                    row.energies.balance_error,
+                ));
                 if let Err(e) = history.write(&row, interval) {
                     io_err = Some(e);
                     return true;

@@ -71,7 +71,23 @@ pub(super) struct HistoryRow {
     pub(super) load_force: f64,
     pub(super) energies: Energies,
     pub(super) crack_length: f64,
+    /// Per tool of the case: [`ToolSample`].
+    pub(super) tools: Vec<ToolSample>,
 }
+
+/// One tool at a history sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct ToolSample {
+    /// Insertion depth: the offset along the tool's axis, o . a \[m\].
+    pub(super) depth: f64,
+    /// Offset from the start position \[m\].
+    pub(super) offset: [f64; 2],
+    /// Force the tool exerts on the body along its axis (the insertion force, positive
+    /// when the body resists) and across it (positive to the axis's left) \[N\].
+    pub(super) axial: f64,
+    pub(super) lateral: f64,
+}
+
 impl HistoryRow {
     pub(super) fn sample(case: &Case, s: &Solver, crack_length: f64) -> HistoryRow {
         let (u, f) = load_point(case, s);
@@ -81,8 +97,45 @@ impl HistoryRow {
             load_force: f,
             energies: s.energies(),
             crack_length,
+            tools: tool_samples(case, s),
         }
     }
+}
+
+/// Per tool of `case`: its depth, offset and force resolved on its axis (`a`) and the
+/// axis's left (`l = (-a_y, a_x)`), from the solver's last step.
+pub(super) fn tool_samples(case: &Case, s: &Solver) -> Vec<ToolSample> {
+    let offsets = s.tool_offsets();
+    case.tools
+        .iter()
+        .zip(offsets.iter().zip(s.tool_forces()))
+        .map(|(t, (o, f))| {
+            let a = t.axis;
+            ToolSample {
+                depth: o[0] * a[0] + o[1] * a[1],
+                offset: *o,
+                axial: f[0] * a[0] + f[1] * a[1],
+                lateral: -f[0] * a[1] + f[1] * a[0],
+            }
+        })
+        .collect()
+}
+
+/// The columns `history.csv` appends after [`HISTORY_HEADER`] for a case with tools (none
+/// without): the tools' work and the friction dissipation, then per tool (its name first)
+/// depth, offset, axial and lateral force.
+pub(super) fn tool_header(case: &Case) -> String {
+    if case.tools.is_empty() {
+        return String::new();
+    }
+    let mut h = String::from(",tool_work_j,friction_dissipated_j,contact_stored_j");
+    for t in &case.tools {
+        let n = &t.name;
+        h.push_str(&format!(
+            ",{n}_depth_m,{n}_x_m,{n}_y_m,{n}_axial_force_n,{n}_lateral_force_n"
+        ));
+    }
+    h
 }
 
 /// `history.csv`, written as the run goes (buffered, flushed at each iteration's end).
@@ -98,7 +151,9 @@ pub(super) struct History {
 const HISTORY_HEADER: &str = "time_s,load_displacement_m,load_force_n,external_work_j,strain_energy_j,kinetic_energy_j,cohesive_dissipated_j,damping_work_j,energy_balance_error,crack_length_m";
 
 impl History {
-    pub(super) fn create(path: &Path) -> Result<History> {
+    /// A new history with the header line, `extra` (the tool columns, [`tool_header`])
+    /// appended to it.
+    pub(super) fn create(path: &Path, extra: &str) -> Result<History> {
         let f = std::fs::File::create(path).map_err(|e| Error::io(path, "cannot create", e))?;
         let mut h = History {
             path: path.to_path_buf(),
@@ -106,7 +161,7 @@ impl History {
             next_time: 0.0,
             bytes: 0,
         };
-        h.line(format_args!("{HISTORY_HEADER}"))?;
+        h.line(format_args!("{HISTORY_HEADER}{extra}"))?;
         Ok(h)
     }
 
@@ -153,8 +208,21 @@ impl History {
 
     pub(super) fn write(&mut self, r: &HistoryRow, interval: f64) -> Result<()> {
         let e = &r.energies;
+        let mut tools = String::new();
+        if !r.tools.is_empty() {
+            tools = format!(
+                ",{:e},{:e},{:e}",
+                e.tool_work, e.friction_dissipated, e.contact_stored
+            );
+            for t in &r.tools {
+                tools.push_str(&format!(
+                    ",{:e},{:e},{:e},{:e},{:e}",
+                    t.depth, t.offset[0], t.offset[1], t.axial, t.lateral
+                ));
+            }
+        }
         self.line(format_args!(
-            "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+            "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}{tools}",
             r.time,
             r.load_displacement,
             r.load_force,
@@ -184,9 +252,10 @@ impl Run<'_> {
         let crack_length: f64 = self.geometry.cracks.iter().map(|c| c.length()).sum();
         let row = HistoryRow::sample(self.case, solver, crack_length);
         self.rec.summary.peak_load_n = self.rec.summary.peak_load_n.max(row.load_force.abs());
-        self.rec
-            .balance
-            .push((row.energies.external_work, row.energies.balance_error));
+        self.rec.balance.push((
+            row.energies.external_work + row.energies.tool_work,
+            row.energies.balance_error,
+        ));
         self.io.history.write(&row, 0.0)?;
         self.rec.summary.max_energy_balance_error = max_balance_error(&self.rec.balance);
         self.rec.summary.solver_steps = solver.steps();

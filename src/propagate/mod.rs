@@ -193,7 +193,7 @@ struct Record {
     /// (time \[s\], file) of every `fields.vtu`, for `series.pvd`.
     pvd: Vec<(f64, String)>,
     started: Instant,
-    /// (external work \[J\], balance error \[-\]) at every history sample.
+    /// (external work plus tool work \[J\], balance error \[-\]) at every history sample.
     balance: Vec<(f64, f64)>,
     /// (t \[s\], kinetic \[J\], strain \[J\]) every trigger check until the first trigger.
     approach: Vec<(f64, f64, f64)>,
@@ -228,7 +228,7 @@ pub fn run_with(
     let end_time = end_time(case)?;
     let solve_case = solve_case(case)?;
     prepare_out_dir(out)?;
-    let history = History::create(&out.join("history.csv"))?;
+    let history = History::create(&out.join("history.csv"), &history::tool_header(case))?;
     let mut r = Run::new(case, solve_case, out, observer, history);
     for w in case_warnings(case) {
         r.warn(w);
@@ -242,6 +242,7 @@ pub fn run_with(
 /// path comes out as the uninterrupted run's.
 pub fn resume(dir: &Path, observer: &mut dyn Observer) -> Result<RunSummary> {
     let cp = Checkpoint::read(dir)?;
+    cp.check_tools(dir)?;
     let end_time = end_time(&cp.case)?;
     let solve_case = solve_case(&cp.case)?;
     for stale in checkpoint::iterations_from(dir, cp.next_iteration)? {

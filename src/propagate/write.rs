@@ -105,6 +105,7 @@ impl Run<'_> {
             history_bytes: self.io.history.bytes,
             history_next_time: self.io.history.next_time,
             wall_s: self.rec.started.elapsed().as_secs_f64(),
+            tools: super::checkpoint::tool_positions(self.case, previous),
         };
         let file = self.out.join(CHECKPOINT);
         self.io.writer.submit(move || {
