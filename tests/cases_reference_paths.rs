@@ -137,7 +137,11 @@ fn every_case_folder_is_tested_here() {
     names.sort();
     assert_eq!(
         names,
-        ["beam_mixed_mode", "gelatin_tension"],
+        [
+            "beam_mixed_mode",
+            "gelatin_tension",
+            "wedge_symmetric_gelatin" // tests/cases_tools.rs
+        ],
         "add a test below for every new case"
     );
 }
