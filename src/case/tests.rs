@@ -147,3 +147,81 @@ fn static_start_is_refused_for_a_neo_hookean_body() {
     let msg = parse(&text).expect_err("refused").to_string();
     assert!(msg.contains("solver.static_start"), "{msg}");
 }
+
+/// MINIMAL with one tool: a wedge above the top edge's middle, moving down; `edit`
+/// replaces a piece of its text.
+fn with_tool(edit: (&str, &str)) -> String {
+    let tool = r#""tools": [{"name": "w", "shape": {"type": "wedge", "tip": [0.5, 1.0], "axis": [0, -1], "angle": 30, "length": 0.5},
+                  "motion": {"type": "velocity", "velocity": [0, -0.01], "ramp_time": 1e-3}}],
+    "mesh""#;
+    MINIMAL
+        .replace("\"mesh\"", tool)
+        .replace(
+            "\"mesh\": {\"size_tip\": 0.01, \"size_crack\": 0.02, \"size_far\": 0.1}",
+            "\"mesh\": {\"size_tip\": 0.01, \"size_crack\": 0.02, \"size_far\": 0.1}, \"solver\": {\"end_time\": 1.0}",
+        )
+        .replace(edit.0, edit.1)
+}
+
+#[test]
+fn a_tool_gets_its_defaults_and_the_explicit_direction_state() {
+    let c = parse(&with_tool(("", ""))).unwrap();
+    let t = &c.tools[0];
+    assert_eq!(t.friction, 0.0);
+    let e_plane = 1e9 / (1.0 - 0.09);
+    assert!((t.contact.penalty - 10.0 * e_plane / 0.01).abs() < 1e-3 * t.contact.penalty);
+    assert_eq!(c.propagation.direction_state, DirectionState::Explicit);
+    assert_eq!(t.axis, [0.0, -1.0]);
+}
+
+#[test]
+fn bad_tools_are_refused_naming_the_field() {
+    for (edit, field, what) in [
+        (
+            ("\"angle\": 30", "\"angle\": 190"),
+            "tools[0].shape.angle",
+            "(0, 180)",
+        ),
+        (
+            ("\"tip\": [0.5, 1.0]", "\"tip\": [0.5, 0.8]"),
+            "tools[0].shape",
+            "inside the body",
+        ),
+        (
+            ("\"velocity\": [0, -0.01]", "\"velocity\": [0, 0]"),
+            "tools[0].motion.velocity",
+            "non-zero",
+        ),
+        (
+            ("\"name\": \"w\"", "\"name\": \"w w\""),
+            "tools[0].name",
+            "letters",
+        ),
+        (
+            (
+                "\"ramp_time\": 1e-3}}",
+                "\"ramp_time\": 1e-3}, \"friction\": -1}",
+            ),
+            "tools[0].friction",
+            ">= 0",
+        ),
+    ] {
+        let e = parse(&with_tool(edit)).unwrap_err().to_string();
+        assert!(e.contains(field) && e.contains(what), "{edit:?}: {e}");
+    }
+    let bevel = with_tool((
+        "{\"type\": \"wedge\", \"tip\": [0.5, 1.0], \"axis\": [0, -1], \"angle\": 30, \"length\": 0.5}",
+        "{\"type\": \"bevel_needle\", \"tip\": [0.5, 1.0], \"axis\": [0, -1], \"diameter\": 0.01, \"bevel_angle\": 90, \"bevel_side\": \"left\", \"length\": 0.5}",
+    ));
+    let e = parse(&bevel).unwrap_err().to_string();
+    assert!(
+        e.contains("tools[0].shape.bevel_angle") && e.contains("(0, 90)"),
+        "{e}"
+    );
+    let eq = with_tool((
+        "\"solver\": {",
+        "\"propagation\": {\"direction_state\": \"equilibrium\"}, \"solver\": {",
+    ));
+    let e = parse(&eq).unwrap_err().to_string();
+    assert!(e.contains("propagation.direction_state"), "{e}");
+}
