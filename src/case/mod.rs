@@ -21,6 +21,7 @@ use crate::error::{Error, Result};
 
 pub mod program;
 pub mod raw;
+pub mod tools;
 pub mod topology;
 pub mod validate;
 
@@ -28,9 +29,10 @@ pub use program::{ramp_displacement, ramp_factor, ramp_time_at, ramp_velocity};
 pub use raw::{
     BoundaryPiece, CaseFile, CohesiveFile, Component, CrackEnd, CrackFile, Criterion,
     DirectionState, GeometryFile, Hole, LoadFile, MaterialFile, MaterialModel, MeshFile, Method,
-    OnCut, PropagationFile, RingRule, SolverFile, TriggerFile,
-    OnCut, PropagationFile, SolverFile, TriggerFile, VelocityTransfer,
+    OnCut, PropagationFile, RingRule, SolverFile, ToolContactFile, ToolFile, ToolMotionFile,
+    ToolShapeFile, ToolSide, TriggerFile, VelocityTransfer,
 };
+pub use tools::{Tool, ToolContact, ToolMotion, ToolShape};
 pub use topology::{Arc, Turn};
 pub use validate::{check_name, NAME_MAX};
 
@@ -314,6 +316,9 @@ pub struct Case {
     pub mesh: MeshSizes,
     pub solver: SolverSettings,
     pub propagation: Propagation,
+    /// Rigid tools driven into the body ([`tools`]); none in most cases.
+    #[serde(default)]
+    pub tools: Vec<Tool>,
 }
 
 /// Signed area of a polygon (positive when counter-clockwise) \[m^2\].

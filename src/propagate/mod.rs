@@ -208,7 +208,7 @@ struct Record {
     /// (time \[s\], file) of every `fields.vtu`, for `series.pvd`.
     pvd: Vec<(f64, String)>,
     started: Instant,
-    /// (external work \[J\], balance error \[-\]) at every history sample.
+    /// (external work plus tool work \[J\], balance error \[-\]) at every history sample.
     balance: Vec<(f64, f64)>,
     /// (t \[s\], kinetic \[J\], strain \[J\]) every trigger check until the first trigger.
     approach: Vec<(f64, f64, f64)>,
@@ -248,7 +248,7 @@ pub fn run_with(
     let reserve = output::storage::Reserve::claim(out)?;
     // the case as this run reads it (with any command-line override), for the report
     output::write_json(&out.join("case.json"), case)?;
-    let history = History::create(&out.join("history.csv"))?;
+    let history = History::create(&out.join("history.csv"), &history::tool_header(case))?;
     let mut r = Run::new(case, solve_case, out, observer, (history, reserve));
     let plausible = crate::case::plausibility::plausibility_warnings(case);
     for w in case_warnings(case).into_iter().chain(plausible) {
@@ -263,6 +263,7 @@ pub fn run_with(
 /// path comes out as the uninterrupted run's.
 pub fn resume(dir: &Path, observer: &mut dyn Observer) -> Result<RunSummary> {
     let cp = Checkpoint::read(dir)?;
+    cp.check_tools(dir)?;
     let end_time = end_time(&cp.case)?;
     let solve_case = solve_case(&cp.case)?;
     for stale in checkpoint::iterations_from(dir, cp.next_iteration)? {
