@@ -20,10 +20,10 @@ pub const NU_LOCKING: f64 = 0.49;
 /// The warnings of this module for `case`, one sentence each (empty when nothing).
 pub fn plausibility_warnings(case: &Case) -> Vec<String> {
     let mut w = Vec::new();
-    if !case.loads.iter().any(drives) {
+    if !case.loads.iter().any(drives) && case.tools.is_empty() {
         w.push(
             "nothing loads the body (no displacement with a non-zero velocity, no non-zero \
-             traction): the crack cannot grow"
+             traction, no tool): the crack cannot grow"
                 .into(),
         );
     }

@@ -12,9 +12,9 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::raw::{
-    BoundaryPiece, CaseFile, CohesiveFile, Component, GeometryFile, Hole, LoadFile,
-    MaterialFile, MaterialModel, MeshFile, OnCut, PropagationFile, SolverFile, ToolFile,
-    ToolMotionFile, ToolShapeFile, TriggerFile,
+    BoundaryPiece, CaseFile, CohesiveFile, Component, GeometryFile, Hole, LoadFile, MaterialFile,
+    MaterialModel, MeshFile, OnCut, PropagationFile, SolverFile, ToolFile, ToolMotionFile,
+    ToolShapeFile, TriggerFile,
 };
 use super::tools::{self as tl, Tool, ToolContact, ToolMotion};
 use super::{

@@ -8,8 +8,10 @@
 //!   `iter_000/`): absent or empty, or anything with `--force`;
 //! - [`file_for`]: a single output file (`tearpath plot --out FIG.svg`).
 //!
-//! `tearpath run --resume DIR` and `tearpath sweep --replot` write into folders an earlier
-//! invocation made, by definition; they do not come through here.
+//! `tearpath run --resume DIR`, `tearpath sweep --replot` and `tearpath report DIR` write
+//! into folders an earlier invocation made, by definition (the files they replace, the
+//! history's tail, the charts, `report.html`, are tearpath's own derived files); they do not
+//! come through here.
 
 use std::path::Path;
 

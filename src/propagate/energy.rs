@@ -4,18 +4,17 @@
 use super::Run;
 
 /// The largest sampled energy balance error an explicit run may reach without a warning
-/// \[-\]: the quasi-static runs of the cases stay below 1.2% (README), and issue 17 asks a
-/// running crack to stay within 2%.
-pub const BALANCE_LIMIT: f64 = 0.02;
+/// \[-\] (the verdict's, [`super::verdict::ENERGY_WARN`]).
+pub const BALANCE_LIMIT: f64 = super::verdict::ENERGY_WARN;
 
 impl Run<'_> {
-    /// After the loop: warn when the largest sampled balance error exceeded
-    /// [`BALANCE_LIMIT`], with what the remeshes changed (`summary.json` `remeshes`: the
-    /// energy each mapping created or destroyed). Reads the summary; writes a warning.
-    pub(super) fn balance_warning(&mut self) {
+    /// What the remeshes did to the energy, for the verdict's balance warning
+    /// (`summary.json` `remeshes`: the energy each mapping created or destroyed); None for
+    /// the static methods or a run without remeshes.
+    pub(super) fn remesh_energy_note(&self) -> Option<String> {
         let s = &self.rec.summary;
-        if s.method.is_static() || s.max_energy_balance_error <= BALANCE_LIMIT {
-            return;
+        if s.method.is_static() || s.remeshes.is_empty() {
+            return None;
         }
         let changed: f64 = s.remeshes.iter().map(|r| r.energy_change_j).sum();
         let worst = s
@@ -23,18 +22,13 @@ impl Run<'_> {
             .iter()
             .map(|r| r.balance_error_after - r.balance_error_before)
             .fold(0.0, f64::max);
-        let w = format!(
-            "the energy balance error reached {:.1}% (limit {:.0}%): the {} remeshes changed \
-             strain + kinetic + cohesive energy by {:+.3e} J in total (the worst raised the \
-             error by {:.2} points; summary.json `remeshes`); the energies of this run are \
-             not conserved to the program's standard: a crack running on its own dynamics \
-             loses energy at every remesh (docs/remesh.md)",
-            100.0 * s.max_energy_balance_error,
-            100.0 * BALANCE_LIMIT,
+        Some(format!(
+            "the {} remeshes changed strain + kinetic + cohesive energy by {:+.3e} J in total \
+             (the worst raised the error by {:.2} points; summary.json `remeshes`): a crack \
+             running on its own dynamics loses energy at every remesh (docs/remesh.md)",
             s.remeshes.len(),
             changed,
             100.0 * worst
-        );
-        self.warn(w);
+        ))
     }
 }

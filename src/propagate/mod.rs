@@ -395,7 +395,6 @@ impl Run<'_> {
                 Ok(self.rec.summary)
             }
             (Ok(stop), _) => {
-                self.balance_warning();
                 self.rec.summary.status = RunStatus::Finished;
                 self.rec.summary.reason = stop.describe();
                 // a run can go to its end and still be wrong: then it is failed

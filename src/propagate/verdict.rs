@@ -97,7 +97,11 @@ impl Run<'_> {
             .samples_before_first_trigger
             .unwrap_or(self.rec.balance.len());
         let (warnings, fail) = judge(&self.rec.summary, fallbacks, samples);
-        for w in warnings {
+        let note = self.remesh_energy_note();
+        for mut w in warnings {
+            if let (true, Some(n)) = (w.starts_with("the energy balance error"), &note) {
+                w = format!("{w}; {n}");
+            }
             self.warn(w);
         }
         fail
