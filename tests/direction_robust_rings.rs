@@ -48,6 +48,7 @@ fn settings(rule: RingRule) -> DirectionSettings {
         critical_distance: 1e-3,
         rings_from_critical_distance: false,
         ring_rule: rule,
+        trigger_tie: tearpath::solve::quasi_static::TIE,
     })
 }
 

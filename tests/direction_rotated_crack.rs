@@ -41,6 +41,7 @@ fn settings() -> Propagation {
         critical_distance: 1e-3,
         rings_from_critical_distance: false,
         ring_rule: RingRule::Largest,
+        trigger_tie: tearpath::solve::quasi_static::TIE,
     }
 }
 

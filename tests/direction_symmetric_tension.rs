@@ -73,6 +73,7 @@ fn symmetric_tension_grows_straight_on_an_unsymmetric_mesh() {
                 critical_distance: 1e-3,
                 rings_from_critical_distance: false,
                 ring_rule: RingRule::Largest,
+                trigger_tie: tearpath::solve::quasi_static::TIE,
             };
             let d = choose_direction(
                 &field,

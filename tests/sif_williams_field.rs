@@ -122,6 +122,7 @@ fn interaction_integral_recovers_the_prescribed_williams_k() {
                 critical_distance: 1e-3,
                 rings_from_critical_distance: false,
                 ring_rule: RingRule::Largest,
+                trigger_tie: tearpath::solve::quasi_static::TIE,
             };
             let d = choose_direction(
                 &field,
