@@ -142,7 +142,8 @@ fn every_case_folder_is_tested_here() {
             "beam_mixed_mode",
             "gelatin_tension",
             "plate_hole_edge_crack",
-            "wedge_symmetric_gelatin" // tests/cases_tools.rs
+            "pmma_running_crack",      // tests/propagation_pmma_running_crack.rs
+            "wedge_symmetric_gelatin"  // tests/cases_tools.rs
         ],
         "add a test below for every new case"
     );

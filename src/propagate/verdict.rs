@@ -37,8 +37,12 @@ pub(super) fn judge(
     let mut w = Vec::new();
     // the sampled largest and the last (a run of one sample has only the last); NaN counts
     // as over every limit
-    let e = s.max_energy_balance_error.max(s.energy_balance_error);
-    let e = if e.is_nan() { f64::INFINITY } else { e };
+    let (largest, last) = (s.max_energy_balance_error, s.energy_balance_error);
+    let e = if largest.is_nan() || last.is_nan() {
+        f64::INFINITY
+    } else {
+        largest.max(last)
+    };
     if e > ENERGY_WARN {
         w.push(format!(
             "the energy balance error reached {:.1}% (above {:.0}%): energy is created or lost \
