@@ -25,7 +25,7 @@
 mod support;
 
 use support::sif::{lame, westergaard_stress, NU};
-use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, RingRule, Trigger};
+use tearpath::case::{Propagation, RingRule};
 use tearpath::tip::criterion::{choose_direction, Direction, DirectionSettings};
 
 const A: f64 = 0.01;
@@ -36,19 +36,9 @@ const BAD: usize = 2;
 fn settings(rule: RingRule) -> DirectionSettings {
     DirectionSettings::new(&Propagation {
         increment_length: H,
-        criterion: Criterion::Mean,
-        theta_range_rad: 70.5f64.to_radians(),
-        ring_radii: RINGS.iter().map(|m| m * H).collect(),
-        angle_step_rad: 0.5f64.to_radians(),
-        trigger: Trigger::Stress(1.0),
         trigger_radius: H,
-        max_increments: 1,
-        on_cut: OnCut::Stop,
-        direction_state: DirectionState::Explicit,
-        critical_distance: 1e-3,
-        rings_from_critical_distance: false,
         ring_rule: rule,
-        trigger_tie: tearpath::solve::quasi_static::TIE,
+        ..support::direction::ring_settings(RINGS.iter().map(|m| m * H).collect(), 70.5)
     })
 }
 

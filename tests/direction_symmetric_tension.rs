@@ -22,7 +22,7 @@
 mod support;
 
 use support::crack_meshes::square_edge_crack;
-use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, RingRule, Trigger};
+use tearpath::case::{Criterion, Propagation};
 use tearpath::fem::material::Lame;
 use tearpath::solve::linear::StaticProblem;
 use tearpath::tip::criterion::{choose_direction, trigger_value, DirectionSettings, TipPatch};
@@ -62,18 +62,7 @@ fn symmetric_tension_grows_straight_on_an_unsymmetric_mesh() {
             let settings = Propagation {
                 increment_length: h,
                 criterion,
-                theta_range_rad: 70.5f64.to_radians(),
-                ring_radii: radii.clone(),
-                angle_step_rad: 0.5f64.to_radians(),
-                trigger: Trigger::Stress(1.0),
-                trigger_radius: 1.0,
-                max_increments: 1,
-                on_cut: OnCut::Stop,
-                direction_state: DirectionState::Explicit,
-                critical_distance: 1e-3,
-                rings_from_critical_distance: false,
-                ring_rule: RingRule::Largest,
-                trigger_tie: tearpath::solve::quasi_static::TIE,
+                ..support::direction::ring_settings(radii.clone(), 70.5)
             };
             let d = choose_direction(
                 &field,

@@ -39,7 +39,7 @@ mod support;
 
 use support::crack_meshes::polar_crack_disk;
 use support::williams::{node_theta, williams_u};
-use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, RingRule, Trigger};
+use tearpath::case::Propagation;
 use tearpath::fem::material::Lame;
 use tearpath::mesh::Mesh;
 use tearpath::solve::linear::StaticProblem;
@@ -51,22 +51,7 @@ const E: f64 = 14.2e9;
 const NU: f64 = 0.35;
 
 fn settings(ring_radii: &[f64]) -> Propagation {
-    Propagation {
-        increment_length: 0.01,
-        criterion: Criterion::Mean,
-        theta_range_rad: 100f64.to_radians(),
-        ring_radii: ring_radii.to_vec(),
-        angle_step_rad: 0.5f64.to_radians(),
-        trigger: Trigger::Stress(1.0),
-        trigger_radius: 1.0,
-        max_increments: 1,
-        on_cut: OnCut::Stop,
-        trigger_tie: tearpath::solve::quasi_static::TIE,
-        direction_state: DirectionState::Explicit,
-        critical_distance: 1e-3,
-        rings_from_critical_distance: false,
-        ring_rule: RingRule::Largest,
-    }
+    support::direction::ring_settings(ring_radii.to_vec(), 100.0)
 }
 
 /// Solve the disk with the Williams boundary displacement and return the errors (deg) of

@@ -82,7 +82,7 @@ use std::path::Path;
 use support::sif::{
     inclined_crack_plate, inclined_sizes, lame, solve_tension, westergaard_stress, NU,
 };
-use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, RingRule, Trigger};
+use tearpath::case::{Criterion, Propagation};
 use tearpath::fem::material::Lame;
 use tearpath::fem::values::linear_element_value;
 use tearpath::mesh::iteration::Meshed;
@@ -95,18 +95,7 @@ fn settings(criterion: Criterion, radii: Vec<f64>) -> Propagation {
     Propagation {
         increment_length: radii[0],
         criterion,
-        theta_range_rad: 70.5f64.to_radians(),
-        ring_radii: radii,
-        angle_step_rad: 0.5f64.to_radians(),
-        trigger: Trigger::Stress(1.0),
-        trigger_radius: 1.0,
-        max_increments: 1,
-        on_cut: OnCut::Stop,
-        trigger_tie: tearpath::solve::quasi_static::TIE,
-        direction_state: DirectionState::Explicit,
-        critical_distance: 1e-3,
-        rings_from_critical_distance: false,
-        ring_rule: RingRule::Largest,
+        ..support::direction::ring_settings(radii, 70.5)
     }
 }
 

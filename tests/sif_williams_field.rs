@@ -32,7 +32,7 @@ mod support;
 
 use support::crack_meshes::polar_crack_disk;
 use support::williams::{node_theta, williams_u};
-use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, RingRule, Trigger};
+use tearpath::case::{Criterion, Propagation};
 use tearpath::fem::material::Lame;
 use tearpath::fem::values::linear_element_value;
 use tearpath::mesh::Mesh;
@@ -109,20 +109,8 @@ fn interaction_integral_recovers_the_prescribed_williams_k() {
             (Criterion::Sed, sif.min_sed_angle_deg()),
         ] {
             let settings = Propagation {
-                increment_length: 0.01,
                 criterion,
-                theta_range_rad: 100f64.to_radians(),
-                ring_radii: vec![0.05, 0.075, 0.1],
-                angle_step_rad: 0.5f64.to_radians(),
-                trigger: Trigger::Stress(1.0),
-                trigger_radius: 1.0,
-                max_increments: 1,
-                on_cut: OnCut::Stop,
-                direction_state: DirectionState::Explicit,
-                critical_distance: 1e-3,
-                rings_from_critical_distance: false,
-                ring_rule: RingRule::Largest,
-                trigger_tie: tearpath::solve::quasi_static::TIE,
+                ..support::direction::ring_settings(vec![0.05, 0.075, 0.1], 100.0)
             };
             let d = choose_direction(
                 &field,

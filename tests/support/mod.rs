@@ -10,6 +10,7 @@
 //!   solve under end tension;
 //! - [`solver`]: materials, laws, loads and cases on structured rectangles for the explicit
 //!   and static solver tests;
+//! - [`direction`]: direction settings for sampling a known field on rings;
 //! - [`gmsh`]: what a failed gmsh run reports;
 //! - [`cli`]: the `tearpath` binary, run as a user runs it;
 //!
@@ -23,6 +24,7 @@ pub mod block;
 pub mod cases;
 pub mod cli;
 pub mod crack_meshes;
+pub mod direction;
 pub mod gmsh;
 pub mod sif;
 pub mod solver;
