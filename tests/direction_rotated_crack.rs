@@ -16,11 +16,13 @@
 //! turn counter-clockwise, towards the vertical). alpha = 180 deg and -100 deg check the
 //! other quadrants.
 
-use tearpath::case::{Criterion, DirectionState, OnCut, Propagation, RingRule, Trigger};
+use tearpath::case::Propagation;
 use tearpath::fem::material::Lame;
 use tearpath::tip::criterion::{choose_direction, DirectionSettings};
 use tearpath::tip::lefm::{min_sed_angle, mts_angle};
 use tearpath::tip::sif::{williams_aux, Mode};
+
+mod support;
 
 const E: f64 = 14.2e9;
 const NU: f64 = 0.35;
@@ -28,20 +30,9 @@ const NU: f64 = 0.35;
 fn settings() -> Propagation {
     Propagation {
         increment_length: 1e-3,
-        criterion: Criterion::Mean,
-        // Wider than the paper's +-70.5 deg: the pure-mode-II SED angle is 84.3 deg.
-        theta_range_rad: 100f64.to_radians(),
-        ring_radii: vec![1e-3, 2e-3],
-        angle_step_rad: 0.5f64.to_radians(),
-        trigger: Trigger::Stress(1.0),
         trigger_radius: 1e-3,
-        max_increments: 1,
-        on_cut: OnCut::Stop,
-        direction_state: DirectionState::Explicit,
-        critical_distance: 1e-3,
-        rings_from_critical_distance: false,
-        ring_rule: RingRule::Largest,
-        trigger_tie: tearpath::solve::quasi_static::TIE,
+        // Wider than the paper's +-70.5 deg: the pure-mode-II SED angle is 84.3 deg.
+        ..support::direction::ring_settings(vec![1e-3, 2e-3], 100.0)
     }
 }
 
