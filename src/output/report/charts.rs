@@ -131,19 +131,21 @@ pub fn load_displacement(run: &RunFiles) -> Option<DrawnChart> {
     )
 }
 
-/// A tool's force against its insertion depth (issue 14), where `history.csv` has the
-/// columns: the first column whose name holds `tool` and `depth`, against each column whose
-/// name holds `tool` and `force`. None for a run without a tool.
+/// A tool's force against its insertion depth (issue 14), from the tool columns of
+/// `history.csv` (`src/propagate/history.rs` `tool_header`): the first tool's
+/// `<name>_depth_m` against its `<name>_axial_force_n` and `<name>_lateral_force_n`. None
+/// for a run without a tool.
 pub fn tool_force(run: &RunFiles) -> Option<DrawnChart> {
     let h = &run.history;
-    let depth = h
-        .columns
-        .iter()
-        .find(|c| c.contains("tool") && c.contains("depth"))?;
+    let depth = h.columns.iter().find(|c| c.ends_with("_depth_m"))?;
+    let tool = depth.strip_suffix("_depth_m")?;
     let forces: Vec<&String> = h
         .columns
         .iter()
-        .filter(|c| c.contains("tool") && c.contains("force"))
+        .filter(|c| {
+            c.strip_prefix(tool)
+                .is_some_and(|rest| rest == "_axial_force_n" || rest == "_lateral_force_n")
+        })
         .collect();
     let s = forces
         .iter()

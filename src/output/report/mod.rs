@@ -17,7 +17,7 @@
 //! of the paper's size (the beam's report: see `docs/outputs.md`).
 //!
 //! Where later work plugs in: a tool's force against depth ([`charts::tool_force`], from
-//! `history.csv` columns named `tool_*depth*` and `tool_*force*`), tool outlines
+//! `history.csv` tool columns `<name>_depth_m`, `<name>_axial_force_n`, `<name>_lateral_force_n`), tool outlines
 //! ([`drawing::tools`], from the case's `tools`), and any number recorded per increment
 //! (K_I, K_II, T: [`charts::recorded`] charts every numeric field of the increment records
 //! that the other charts do not show).
