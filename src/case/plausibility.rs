@@ -69,7 +69,7 @@ fn drives(l: &Load) -> bool {
 pub fn estimated_triangles(case: &Case) -> f64 {
     let ms = &case.mesh;
     let c = 3f64.sqrt() / 4.0;
-    let area = polygon_area(&case.geometry.outer);
+    let area = super::signed_area(&case.geometry.outer).abs();
     let graded = |h0: f64, plateau: f64, radius: f64, r: f64| {
         if r <= plateau {
             h0
@@ -92,7 +92,8 @@ pub fn estimated_triangles(case: &Case) -> f64 {
         s
     };
     let plateau = crate::mesh::gmsh::tip_plateau(case);
-    let tips = tip_points(case).len() as f64;
+    // the size field refines at every end but a mouth (arrested tips too: mesh::gmsh::geo)
+    let tips = crack_ends(case, |e| e != CrackEnd::Mouth).len() as f64;
     let per_tip = integrate(
         &|r| {
             2.0 * std::f64::consts::PI * r
@@ -113,18 +114,18 @@ pub fn estimated_triangles(case: &Case) -> f64 {
     (tips * per_tip + crack_length * per_length + far).min(f64::MAX)
 }
 
-/// The crack ends that grow (not mouths).
-fn tip_points(case: &Case) -> Vec<Point> {
-    let mut tips = Vec::new();
+/// The crack ends `keep` picks, as points.
+fn crack_ends(case: &Case, keep: impl Fn(CrackEnd) -> bool) -> Vec<Point> {
+    let mut ends = Vec::new();
     for cr in &case.geometry.cracks {
-        if cr.start != CrackEnd::Mouth {
-            tips.push(cr.points[0]);
+        if keep(cr.start) {
+            ends.push(cr.points[0]);
         }
-        if cr.end != CrackEnd::Mouth {
-            tips.push(*cr.points.last().unwrap_or(&cr.points[0]));
+        if keep(cr.end) {
+            ends.push(*cr.points.last().unwrap_or(&cr.points[0]));
         }
     }
-    tips
+    ends
 }
 
 /// Rings that reach beyond the body at the start: the outermost sampling or trigger ring
@@ -138,7 +139,7 @@ fn ring_warnings(case: &Case) -> Vec<String> {
         .copied()
         .fold(p.trigger_radius, f64::max);
     let mut w = Vec::new();
-    for tip in tip_points(case) {
+    for tip in crack_ends(case, |e| e == CrackEnd::Tip) {
         let d = distance_to_boundary(case, tip);
         if r > d {
             w.push(format!(
@@ -155,31 +156,11 @@ fn ring_warnings(case: &Case) -> Vec<String> {
 /// Distance from `p` to the outer boundary and the holes \[m\].
 fn distance_to_boundary(case: &Case, p: Point) -> f64 {
     let g = &case.geometry;
-    let mut d = f64::INFINITY;
-    let n = g.outer.len();
-    for i in 0..n {
-        d = d.min(geometry::point_segment_distance(
-            p,
-            g.outer[i],
-            g.outer[(i + 1) % n],
-        ));
-    }
+    let mut d = geometry::locate_on_outer(&g.outer, p).2;
     for h in &g.holes {
         d = d.min(geometry::locate_on_hole(h, p).1);
     }
     d
-}
-
-/// Area of a simple polygon (shoelace) \[m^2\].
-fn polygon_area(poly: &[Point]) -> f64 {
-    let n = poly.len();
-    let twice: f64 = (0..n)
-        .map(|i| {
-            let (a, b) = (poly[i], poly[(i + 1) % n]);
-            a[0] * b[1] - b[0] * a[1]
-        })
-        .sum();
-    0.5 * twice.abs()
 }
 
 #[cfg(test)]
