@@ -16,7 +16,7 @@
 //!   the defaults' path error, issue 5), and on the linear elastic beam at the peak load of
 //!   the explicit run's equilibrium states (`static_load_force`) within 5%.
 
-mod support;
+use crate::support;
 
 use support::cases::{self, case_dir};
 use support::read_json;

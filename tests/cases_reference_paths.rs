@@ -17,7 +17,7 @@
 //!   case.json ──► run ──► path.json ──► hausdorff(path, reference_path) <= 2 h_tip
 //! ```
 
-mod support;
+use crate::support;
 
 use std::path::Path;
 

@@ -21,7 +21,7 @@
 //! axis, the increment's theta_P of `path.json`. What the runs do not reach (the wedge's
 //! tear staying on the axis, the balance across the wedge's remesh) is stated in
 //! `docs/tools.md` with the figures measured.
-mod support;
+use crate::support;
 
 use std::collections::HashMap;
 

@@ -5,7 +5,7 @@
 //!   case.json ──► tearpath check / mesh ──► exit code != 0, stderr names file + field
 //! ```
 
-mod support;
+use crate::support;
 
 use std::path::{Path, PathBuf};
 

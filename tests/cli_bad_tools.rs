@@ -10,7 +10,7 @@
 //! The good case is a bevel needle touching the top of a 10 mm block (README-like
 //! numbers, none of them physics: only the validator is exercised).
 
-mod support;
+use crate::support;
 
 use std::path::Path;
 

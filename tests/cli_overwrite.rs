@@ -13,7 +13,7 @@
 
 use std::path::Path;
 
-mod support;
+use crate::support;
 
 use support::cli::{command, exit_and_stderr};
 

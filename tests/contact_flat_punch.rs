@@ -24,7 +24,7 @@
 //! Mechanics, 2006, sec. 5.2), within 2%; the energy balance with the friction dissipation
 //! holds within 1%; and the dissipation of the sliding phase equals the friction force
 //! times the slip (tool travel minus the top's mean travel) within 5%.
-mod support;
+use crate::support;
 
 use support::solver::*;
 use tearpath::case::tools::{generate, Tool, ToolContact, ToolMotion};

@@ -33,7 +33,7 @@
 //! 0.06% and 0.16%. With the bottoms held only, the halves spring back above the tip
 //! (a cantilever's deflection grows above its load), the faces leave the shaft, and the
 //! relation does not apply: 3.29 against 6.97 N/m measured that way.
-mod support;
+use crate::support;
 
 use support::solver::*;
 use tearpath::case::tools::{Tool, ToolMotion};

@@ -40,7 +40,7 @@
 //! docs/tools.md). The penetration stays below the penalty's stated tolerance at the
 //! Hertz peak pressure, p_0 / k_n (the field's documented meaning: a pressure p
 //! penetrates p / k_n), within the 5% the pressure is checked to, and below 1% of a.
-mod support;
+use crate::support;
 
 use support::solver::*;
 use tearpath::case::tools::{Tool, ToolMotion};

@@ -34,7 +34,7 @@
 //! beta = 90 deg); the kink module's unit tests check G_max there (-75.2 deg) and
 //! `tests/direction_williams_field.rs` the ring criteria.
 
-mod support;
+use crate::support;
 
 use support::block::block_text;
 use support::read_json;

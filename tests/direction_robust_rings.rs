@@ -22,7 +22,7 @@
 //! noise-free theta_P. With `largest`, the corrupted ring's picks are the spurious ones
 //! (more than 10 deg off), so the scene does corrupt what the paper's rule reads.
 
-mod support;
+use crate::support;
 
 use support::sif::{lame, westergaard_stress, NU};
 use tearpath::case::{Propagation, RingRule};

@@ -22,7 +22,7 @@ use tearpath::tip::criterion::{choose_direction, DirectionSettings};
 use tearpath::tip::lefm::{min_sed_angle, mts_angle};
 use tearpath::tip::sif::{williams_aux, Mode};
 
-mod support;
+use crate::support;
 
 const E: f64 = 14.2e9;
 const NU: f64 = 0.35;

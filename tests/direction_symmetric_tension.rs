@@ -19,7 +19,7 @@
 //! around the tip and the SED minima there were measured 12-33 deg off). Also checks that
 //! the trigger value and direction from a tip patch equal the whole-mesh ones.
 
-mod support;
+use crate::support;
 
 use support::crack_meshes::square_edge_crack;
 use tearpath::case::{Criterion, Propagation};

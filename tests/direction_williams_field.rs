@@ -35,7 +35,7 @@
 //! theta_Range is widened to +-100 deg here: the pure-mode-II angles (-70.53 and -84.3 deg)
 //! lie at or beyond the paper's +-70.5 deg, and a range end is never a local extremum.
 
-mod support;
+use crate::support;
 
 use support::crack_meshes::polar_crack_disk;
 use support::williams::{node_theta, williams_u};

@@ -21,7 +21,7 @@ use serde_json::{json, Value};
 use tearpath::case::Case;
 use tearpath::Error;
 
-mod support;
+use crate::support;
 
 /// xorshift64* (Vigna 2016): a small, fast, seeded generator.
 struct Rng(u64);

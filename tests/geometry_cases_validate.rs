@@ -14,7 +14,7 @@
 //!   +--------+ 0
 //! ```
 
-mod support;
+use crate::support;
 
 use support::cases::case_path;
 use tearpath::case::{BoundaryPiece, Case, CrackEnd, Hole};

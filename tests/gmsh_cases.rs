@@ -17,7 +17,7 @@
 //! `tearpath::mesh::msh`; here only the element lines of type 2 (3-node triangle) and 1
 //! (2-node line) are counted.
 
-mod support;
+use crate::support;
 
 use std::path::{Path, PathBuf};
 

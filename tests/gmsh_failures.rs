@@ -13,7 +13,7 @@
 //!     rc != 0 | "Error" line | no/empty msh | timeout  -> GmshFailed, msh -> msh.failed
 //! ```
 
-mod support;
+use crate::support;
 
 use std::path::{Path, PathBuf};
 

@@ -17,7 +17,7 @@
 //!        still comes out of the same Mesher (a fresh gmsh)
 //! ```
 
-mod support;
+use crate::support;
 
 use std::path::{Path, PathBuf};
 

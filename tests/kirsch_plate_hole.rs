@@ -30,7 +30,7 @@
 //! Measured (the case as stored, 3,392 triangles): both cracks start in iteration 0 at
 //! the hole's top and bottom, remote stress 19.91 MPa (0.36% above 19.84 MPa).
 
-mod support;
+use crate::support;
 
 use support::cases::case_dir;
 use support::read_json;

@@ -14,7 +14,7 @@
 //!  (-1,-1) +-----------+
 //! ```
 
-mod support;
+use crate::support;
 
 use support::crack_meshes::square_edge_crack;
 use tearpath::fem::material::Lame;

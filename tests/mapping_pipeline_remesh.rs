@@ -16,7 +16,7 @@
 //!        (0,0) +------+ (8mm,0)
 //! ```
 
-mod support;
+use crate::support;
 
 use std::path::Path;
 

@@ -14,7 +14,7 @@
 use tearpath::case::plausibility::{estimated_triangles, ELEMENT_BUDGET};
 use tearpath::mesh::iteration::mesh_iteration;
 
-mod support;
+use crate::support;
 
 #[test]
 fn the_estimate_follows_gmsh_on_every_case_and_tip_size() {

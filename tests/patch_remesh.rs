@@ -25,7 +25,7 @@
 //!   element (measured: 0.011 mm on the beam, h_tip 0.7 mm; 0.011 mm on the gelatin, h_tip
 //!   0.09 mm), far inside the 1% of the specimen size.
 
-mod support;
+use crate::support;
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 

@@ -15,7 +15,7 @@
 //!        bottom: fixed x, y
 //! ```
 
-mod support;
+use crate::support;
 
 use support::block::{self, load};
 use support::{read_json, straightness};

@@ -21,7 +21,7 @@
 //! apart); theta_P within 1 deg on all (measured 0.023 deg at most; the beam's own rings
 //! differ from one another by 2-5 deg, README); the trigger time within 2%.
 
-mod support;
+use crate::support;
 
 use support::cases::case_dir;
 use support::read_json;

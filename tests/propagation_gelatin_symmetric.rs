@@ -23,7 +23,7 @@
 //! the previous settings, h = 0.07 mm, da = 0.2 mm: 0.64 deg and 0.005 mm; 18.1 deg, RMS 6.0
 //! deg, 0.093 mm off.) The explicit state is kept as an ignored test.
 
-mod support;
+use crate::support;
 
 use std::path::Path;
 

@@ -22,7 +22,7 @@
 //! peak (measured 0.47), which it can only meet by conserving the kinetic energy at the
 //! remeshes. The velocity transfer itself is checked exactly in `mesh::transfer`'s tests.
 
-mod support;
+use crate::support;
 
 use support::cases::case_dir;
 use support::read_json;

@@ -21,7 +21,7 @@
 //!        ──► field lambda u_ref ──► theta_P (same rings) ──► advance da ──► mesh ...
 //! ```
 
-mod support;
+use crate::support;
 
 use support::block::block_case;
 use support::cases::case_dir;

@@ -18,7 +18,7 @@
 //! absent outside CI the part is skipped with the reason printed. Under CI (`CI` set) its
 //! absence fails the test, so CI really loads the pages.
 
-mod support;
+use crate::support;
 
 #[path = "support/html.rs"]
 mod html;

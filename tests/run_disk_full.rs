@@ -17,7 +17,7 @@
 use std::path::Path;
 use std::process::Command;
 
-mod support;
+use crate::support;
 
 /// Run the beam (quasi-static: a remesh per increment, seconds) into a tmpfs of `size`,
 /// then copy what it wrote to `keep`; tearpath's exit code, stderr. None if the platform

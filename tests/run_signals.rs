@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-mod support;
+use crate::support;
 
 /// The beam case, cut to `max_increments` (the stops need a few increments, not the path).
 fn short_beam(dir: &Path, max_increments: usize) -> PathBuf {

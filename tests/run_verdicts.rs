@@ -14,7 +14,7 @@
 
 use std::path::Path;
 
-mod support;
+use crate::support;
 
 use support::cli::{command, exit_and_stderr};
 

@@ -14,7 +14,7 @@
 //! `check` accepts it) `run`, in both gmsh modes; and so does the output path. Nothing may
 //! create the proof file; a refused case exits non-zero with a message naming the field.
 
-mod support;
+use crate::support;
 
 use std::path::{Path, PathBuf};
 

@@ -67,7 +67,7 @@
 //! handbook: measured -1.3% on the SENT, -3 to -5% on the inclined crack, whose faces have
 //! only about five node pairs in that window (h_crack = a / 20).
 
-mod support;
+use crate::support;
 
 use std::f64::consts::PI;
 

@@ -75,7 +75,7 @@
 //! sigma_norm up to 6 deg per ring), and the beta = 30 deg ring sets against the K-only
 //! closed forms (6-10 deg off: the T-stress effect above).
 
-mod support;
+use crate::support;
 
 use std::path::Path;
 

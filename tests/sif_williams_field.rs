@@ -28,7 +28,7 @@
 //! (measured: at most 0.4%). A second test prescribes the K + T field (the first two
 //! Williams terms) and checks the T-stress of the point-force integral against it.
 
-mod support;
+use crate::support;
 
 use support::crack_meshes::polar_crack_disk;
 use support::williams::{node_theta, williams_u};

@@ -9,7 +9,7 @@
 //! References: the bilinear law of `tearpath::fem::cohesive` (Camacho and Ortiz 1996 effective
 //! separation); a fully failed interface has dissipated G_c H t (the area under the
 //! traction-separation curve times the crack area), whatever the mode mix.
-mod support;
+use crate::support;
 
 use support::solver::*;
 use tearpath::case::Component::{X, Y};

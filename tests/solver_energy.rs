@@ -9,7 +9,7 @@
 //! T = 4 L / c_d at the default safety factor 0.7. Above the stability limit
 //! (dt > 2 / omega_max) the highest mode grows by a factor > 1 per step: the run must be
 //! stopped with the stability error, and no state handed out.
-mod support;
+use crate::support;
 
 use support::solver::*;
 use tearpath::case::Component::{X, Y};

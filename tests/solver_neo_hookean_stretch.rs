@@ -11,7 +11,7 @@
 //!                                                         l2 by bisection in the test)
 //!   P_11 = mu (l1 - 1/l1) + lambda ln(l1 l2) / l1        (nominal stress = R_x / (H t)).
 //! The loading lasts 150 transit times of the dilatational wave, so it is quasi-static.
-mod support;
+use crate::support;
 
 use support::solver::*;
 use tearpath::case::MaterialModel;

@@ -9,7 +9,7 @@
 //!                              every interior node: f_int = 0
 //!   u = (R - I) X + c      ->  neo-Hookean: zero stress and force for any rotation
 //! ```
-mod support;
+use crate::support;
 
 use support::solver::*;
 use tearpath::case::MaterialModel;

@@ -8,7 +8,7 @@
 //!   run A: 0 ............................ 2N steps
 //!   run B: 0 ........ N | state -> new solver -> N more steps      A == B
 //! ```
-mod support;
+use crate::support;
 
 use support::solver::*;
 use tearpath::case::Component::{X, Y};

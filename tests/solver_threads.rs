@@ -6,7 +6,7 @@
 //! ```text
 //!   fixed |=======:=======:=======| <- pulled at 30 deg    ':' cohesive interfaces
 //! ```
-mod support;
+use crate::support;
 
 use support::solver::*;
 use tearpath::case::Component::{X, Y};

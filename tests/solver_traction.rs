@@ -9,7 +9,7 @@
 //! Energy: W_ext = E_strain + E_kin + W_damp within 1 %; at rest E_strain =
 //! sigma u_x(L) H t / 2, and the work of the ramped load lies between that (slow ramp) and
 //! twice that (sudden load), the excess dissipated by damping.
-mod support;
+use crate::support;
 
 use support::solver::*;
 use tearpath::case::Component::{X, Y};

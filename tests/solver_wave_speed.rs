@@ -8,7 +8,7 @@
 //! ```
 //! The time at which v_x reaches V/2 at x1 and x2 gives c = (x2 - x1) / (t2 - t1),
 //! independent of the ramp's delay (Graff, Wave Motion in Elastic Solids, sec. 2.1).
-mod support;
+use crate::support;
 
 use support::solver::*;
 use tearpath::case::Component::{X, Y};

@@ -16,7 +16,7 @@
 //! boundary pieces take the copy on their own side; n = (-t_y, t_x) points into the plus
 //! face) and the geometry of each scene (block 8 x 15 mm of case B, `cases/gelatin_tension`).
 
-mod support;
+use crate::support;
 
 use support::cases::case_path;
 use support::read_json;

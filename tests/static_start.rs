@@ -15,7 +15,7 @@
 //!   static solve ──► u(t*), v(t*) ──►   state B = A up to the dynamics
 //! ```
 
-mod support;
+use crate::support;
 
 use support::block::block_case;
 use support::cases::case_dir;

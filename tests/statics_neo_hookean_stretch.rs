@@ -24,7 +24,7 @@
 //! step). The loads go through `StaticProblem::from_case`, the Dirichlet build of the
 //! equilibrium direction state, and the element stress and energy that the direction
 //! criterion reads (`fem::values::neo_hookean_element_value`) are the explicit solver's.
-mod support;
+use crate::support;
 
 use support::solver::*;
 use tearpath::case::MaterialModel;

@@ -30,7 +30,7 @@
 //! iteration 8 at (20.000, 13.000) mm, 2.5 deg off the hole's normal, and reaches the top
 //! edge at x = 19.981 mm after 11 more increments (19 in all, about 4 s).
 
-mod support;
+use crate::support;
 
 use support::cases::case_dir;
 use support::read_json;
