@@ -48,9 +48,26 @@ pub struct Sizes {
     pub crack_radius: f64,
 }
 
+/// The boundary names of the tension scenes: the bottom (edge 0) and the top (edge 2).
+const ENDS: &str = r#"{"bottom": {"edge": 0}, "top": {"edge": 2}}"#;
+/// The boundary names of the shear scenes: all four sides, counter-clockwise from the bottom.
+const SIDES: &str =
+    r#"{"bottom": {"edge": 0}, "right": {"edge": 1}, "top": {"edge": 2}, "left": {"edge": 3}}"#;
+
 /// A case JSON for a rectangle `outer` (CCW, bottom edge 0, top edge 2) with `cracks`
 /// (JSON text of the crack list).
 fn case_json(name: &str, outer: [[f64; 2]; 4], cracks: &str, s: Sizes) -> String {
+    case_json_named(name, outer, cracks, ENDS, s)
+}
+
+/// [`case_json`] with the boundary names `boundaries` (JSON text).
+fn case_json_named(
+    name: &str,
+    outer: [[f64; 2]; 4],
+    cracks: &str,
+    boundaries: &str,
+    s: Sizes,
+) -> String {
     let pts: Vec<String> = outer
         .iter()
         .map(|p| format!("[{:e}, {:e}]", p[0], p[1]))
@@ -59,7 +76,7 @@ fn case_json(name: &str, outer: [[f64; 2]; 4], cracks: &str, s: Sizes) -> String
         r#"{{
   "name": "{name}",
   "geometry": {{"outer": [{}], "cracks": {cracks}}},
-  "boundaries": {{"bottom": {{"edge": 0}}, "top": {{"edge": 2}}}},
+  "boundaries": {boundaries},
   "thickness": 1.0,
   "material": {{"model": "linear_elastic", "young_modulus": {E:e}, "poisson_ratio": {NU}, "density": 7800}},
   "cohesive": {{"strength": 1e9, "fracture_energy": 1e4}},
@@ -120,6 +137,73 @@ pub fn inclined_crack_plate(l: f64, a: f64, beta_deg: f64, s: Sizes, dir: &Path)
     );
     let outer = [[0.0, 0.0], [l, 0.0], [l, l], [0.0, l]];
     mesh_case(&case_json("inclined", outer, &cracks, s), dir)
+}
+
+/// Central crack of length 2a along x at the centre of an `l` x `l` plate whose four
+/// sides are named (bottom, right, top, left): the shear scene.
+pub fn central_crack_plate_sides(l: f64, a: f64, s: Sizes, dir: &Path) -> Meshed {
+    let c = 0.5 * l;
+    let cracks = format!(
+        r#"[{{"points": [[{:e}, {c:e}], [{:e}, {c:e}]], "start": "tip", "end": "tip"}}]"#,
+        c - a,
+        c + a
+    );
+    let outer = [[0.0, 0.0], [l, 0.0], [l, l], [0.0, l]];
+    mesh_case(&case_json_named("shear", outer, &cracks, SIDES, s), dir)
+}
+
+/// Edge crack of length `a` along x from the middle of the left side of an `l` x `l`
+/// plate whose four sides are named (bottom, right, top, left).
+pub fn edge_crack_plate_sides(l: f64, a: f64, s: Sizes, dir: &Path) -> Meshed {
+    let c = 0.5 * l;
+    let cracks =
+        format!(r#"[{{"points": [[0, {c:e}], [{a:e}, {c:e}]], "start": "mouth", "end": "tip"}}]"#);
+    let outer = [[0.0, 0.0], [l, 0.0], [l, l], [0.0, l]];
+    mesh_case(&case_json_named("edge", outer, &cracks, SIDES, s), dir)
+}
+
+/// The tractions \[Pa\] of a uniform remote stress (s_xx, s_yy, s_xy) on the four sides of
+/// an axis-aligned rectangle, t = sigma . n with the outward normals: bottom (0, -1),
+/// right (1, 0), top (0, 1), left (-1, 0).
+pub fn side_tractions(s: [f64; 3]) -> [(&'static str, [f64; 2]); 4] {
+    let [sxx, syy, sxy] = s;
+    [
+        ("bottom", [-sxy, -syy]),
+        ("right", [sxx, sxy]),
+        ("top", [sxy, syy]),
+        ("left", [-sxx, -sxy]),
+    ]
+}
+
+/// Static solve of a self-equilibrated set of uniform side tractions `loads` (group name,
+/// traction \[Pa\]), rigid modes held as in [`solve_tension`]: u = 0 at (0, 0), u_y = 0 at
+/// (`width`, 0). Checks that every loaded group spans `width` (the square's side: a side
+/// split at a crack mouth still carries its whole length).
+pub fn solve_tractions(mesh: &Mesh, loads: &[(&str, [f64; 2])], width: f64) -> Vec<f64> {
+    let (lambda, mu) = lame();
+    let mut prob = StaticProblem::new(mesh, Lame { lambda, mu }, 1.0);
+    for &(name, t) in loads {
+        let g = mesh.group(name).expect("boundary group");
+        let length: f64 = g
+            .edges
+            .iter()
+            .map(|&[i, j]| {
+                let (p, q) = (mesh.nodes[i as usize], mesh.nodes[j as usize]);
+                (p[0] - q[0]).hypot(p[1] - q[1])
+            })
+            .sum();
+        assert!(
+            (length - width).abs() < 1e-9 * width,
+            "group {name}: {length} m of edges, expected {width} m"
+        );
+        for &e in &g.edges {
+            prob.edge_tractions.push((e, t));
+        }
+    }
+    let c0 = node_at(mesh, [0.0, 0.0]);
+    let c1 = node_at(mesh, [width, 0.0]);
+    prob.fix(c0, 0, 0.0).fix(c0, 1, 0.0).fix(c1, 1, 0.0);
+    prob.solve().expect("static solve")
 }
 
 /// The node at `p` (closest).
