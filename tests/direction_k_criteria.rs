@@ -30,9 +30,8 @@
 //! (measured: at most 0.65 deg sigma_norm, 1.05 deg SED; at psi = 75 deg the robust rule
 //! rejects the FE's stray SED minima of the inner rings and stays within 1.08 deg, where the
 //! paper's `largest` rule is 31.1 and 64.1 deg off). Not
-//! covered: psi = 90 deg (pure mode II), which this scene cannot load (K_I = K_II = 0 at
-//! beta = 90 deg); the kink module's unit tests check G_max there (-75.2 deg) and
-//! `tests/direction_williams_field.rs` the ring criteria.
+//! covered here: psi = 90 deg (pure mode II), which this scene cannot load (K_I = K_II = 0
+//! at beta = 90 deg), and the edge crack: `tests/direction_shear_and_edge_crack.rs`.
 
 mod support;
 
