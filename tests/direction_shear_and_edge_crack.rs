@@ -41,10 +41,12 @@
 //! compared with the K + T closed forms of the FE's K_I, K_II, T at each ring's radius.
 //!
 //! Asserted: every K-based angle within 2 deg of its closed form, every tip; on every ring
-//! both picks kept by the robust rule and within 2 deg of the reference ring by ring (the
-//! exact field's same ring for the central crack; the K + T closed form for the edge
-//! crack), except pure mode II's SED minimum on the central crack's 8 h ring, asserted at
-//! its measured bound of 3 deg (measured 2.53 deg: the target is not reached there). The K's
+//! both picks kept by the robust rule and within 2 deg of the reference ring by ring (for
+//! the central crack both the exact field's same ring and the K + T closed forms of the
+//! exact K's at the ring's radius; for the edge crack the K + T closed forms of the FE's
+//! K's and T), except pure mode II's SED minimum on the central crack's 8 h ring, asserted at
+//! its measured bound of 3 deg (measured 2.53 deg against the exact ring, 2.47 deg against
+//! the closed form: the target is not reached there). The K's
 //! themselves: K_II of the central crack within 2 % of tau sqrt(pi a), |K_I| < 1 % and
 //! |T| < 2 % of tau; the edge crack's K_I within 2 % of Tada, cross terms under 1 %, J
 //! within 1 % of K_II^2 / E'. Measured figures: `docs/validation.md`, section 1. Run time
@@ -228,7 +230,7 @@ fn central_crack_in_pure_shear_kinks_at_the_pure_mode_two_closed_forms() {
         &ring_settings(RingRule::Robust),
     );
     let mut failures = Vec::new();
-    let (mut worst_k, mut worst_ring): (f64, f64) = (0.0, 0.0);
+    let (mut worst_k, mut worst_ring, mut worst_closed): (f64, f64, f64) = (0.0, 0.0, 0.0);
     assert_eq!(mesh.tips.len(), 2);
     for (i, tip) in mesh.tips.iter().enumerate() {
         let s = sif(mesh, &u, tip);
@@ -270,15 +272,21 @@ fn central_crack_in_pure_shear_kinks_at_the_pure_mode_two_closed_forms() {
         // measured bound, 3 deg (docs/validation.md: not reached).
         let tol = |ring: usize, kind: usize| if ring == 0 && kind == 1 { 3.0 } else { TOL_DEG };
         worst_ring = worst_ring.max(rings_against(&label, &d, reference, tol, &mut failures));
-        // beside it, the K + T closed forms of the exact K's on each ring (printed: the
-        // exact field's own rings differ from them by its O(sqrt r) terms)
+        // and against the closed forms themselves: GMTS (= MTS, T = 0) at r_c = the ring's
+        // radius and the K + T field's SED minimum, of the exact K's (the exact field's own
+        // rings differ from them by its terms beyond K and T, printed below)
+        let exact_sif = Sif {
+            k1: 0.0,
+            k2: k0,
+            t_stress: 0.0,
+            ..s
+        };
+        let closed =
+            |ring: usize, kind: usize| kt_ring_angle(&exact_sif, d.rings[ring].radius_m, kind);
+        let label_closed = format!("{label} (closed form)");
+        worst_closed =
+            worst_closed.max(rings_against(&label_closed, &d, closed, tol, &mut failures));
         for (j, r) in exact_rings.rings.iter().enumerate() {
-            let exact_sif = Sif {
-                k1: 0.0,
-                k2: k0,
-                t_stress: 0.0,
-                ..s
-            };
             println!(
                 "    exact ring {:4.1} h: sigma_norm {:8.3} (K+T {:8.3}), SED {:8.3} (K+T {:8.3})",
                 RINGS[j],
@@ -289,7 +297,10 @@ fn central_crack_in_pure_shear_kinks_at_the_pure_mode_two_closed_forms() {
             );
         }
     }
-    println!("worst K-based angle error {worst_k:.3} deg, worst ring error {worst_ring:.3} deg");
+    println!(
+        "worst K-based angle error {worst_k:.3} deg, worst ring error {worst_ring:.3} deg \
+         (against the closed forms {worst_closed:.3} deg)"
+    );
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
