@@ -52,7 +52,7 @@
 //! within 1 % of K_II^2 / E'. Measured figures: `docs/validation.md`, section 1. Run time
 //! on the 2-core machine: 3.6-3.8 s per test (9,360 and 5,142 triangles).
 
-mod support;
+use crate::support;
 
 use support::sif::{
     central_crack_plate_sides, edge_crack_plate_sides, inclined_sizes, lame, side_tractions,

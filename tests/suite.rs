@@ -1,7 +1,7 @@
 //! The integration tests, compiled as one binary.
 //!
 //! Each file in `tests/` is one module here (its own doc says what it verifies), so the
-//! suite links once instead of once per file: 58 test binaries, each linking the crate and
+//! suite links once instead of once per file: 58 test binaries (before this file), each linking the crate and
 //! its dependencies at opt-level 3, made the build most of `.ci/run`'s time. Two files stay
 //! binaries of their own (`Cargo.toml`): `gmsh_env` and `propagation_gmsh_failure` set
 //! process-wide environment variables (`TEARPATH_GMSH`, `PATH`) that would reach the other
@@ -24,6 +24,7 @@ mod contact_hertz_cylinder;
 mod direction_k_criteria;
 mod direction_robust_rings;
 mod direction_rotated_crack;
+mod direction_shear_and_edge_crack;
 mod direction_symmetric_tension;
 mod direction_williams_field;
 mod fuzz_case_and_msh;
