@@ -155,17 +155,17 @@ fn arcs_that_are_not_supported_or_malformed_are_refused_with_the_field() {
         e.contains("arc 0 on outer edge 1") && e.contains("one radius"),
         "{e}"
     );
-    // a point load on an arc: not supported yet, said so
+    // a point piece off the arc (0.1 mm outside it) is not on the boundary, and says which
     let text = semicircle(
         r#"[{"points": [[0.005, 0], [0.005, 0.004]], "start": "mouth", "end": "tip"}]"#,
-        r#", "top": {"point": [0.0141421356237309505, 0.0141421356237309505]}"#,
+        r#", "top": {"point": [0.0142128463, 0.0142128463]}"#,
     );
     let c = Case::from_json(&text, Path::new("arcs.json")).expect("the file itself is valid");
     let e = tearpath::geometry::validate(&c, &c.geometry)
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("not on the outer boundary") || e.contains("arcs are not supported"),
+        e.contains("boundary piece `top`") && e.contains("not on the outer boundary"),
         "{e}"
     );
     // an arc on an edge that does not exist, in the case validation
@@ -177,4 +177,127 @@ fn arcs_that_are_not_supported_or_malformed_are_refused_with_the_field() {
         e.contains("geometry.arcs[3].edge") && e.contains("edge 7 does not exist"),
         "{e}"
     );
+}
+
+/// A semicircle whose arc is split at 120 deg (edges 1 and 2), with a point piece at the
+/// top (0, R), inside edge 1's arc, and a crack whose mouth lies on the arc at 60 deg.
+///
+/// ```text
+///              top (0,R): a point piece on the arc (t = 0.75 of edge 1)
+///           ,--*--.
+///       120/      \  mouth at 60 deg, crack 3 mm along the inward radius
+///         |      /  |
+///   (-R,0) -------- (R,0)   flat: fixed
+/// ```
+#[test]
+fn a_point_piece_and_a_crack_mouth_on_an_arc_get_their_own_vertex_on_the_circle() {
+    let (c60, s60) = (60f64.to_radians().cos(), 60f64.to_radians().sin());
+    let mouth = [R * c60, R * s60];
+    let tip = [(R - 0.003) * c60, (R - 0.003) * s60];
+    let (c120, s120) = (120f64.to_radians().cos(), 120f64.to_radians().sin());
+    let text = case(
+        &format!(
+            "[[-0.02, 0], [0.02, 0], [{:.17}, {:.17}]]",
+            R * c120,
+            R * s120
+        ),
+        r#"[{"edge": 1, "center": [0, 0], "turn": "ccw"}, {"edge": 2, "center": [0, 0], "turn": "ccw"}]"#,
+        &format!(
+            r#"[{{"points": [[{:.17}, {:.17}], [{:.17}, {:.17}]], "start": "mouth", "end": "tip"}}]"#,
+            mouth[0], mouth[1], tip[0], tip[1]
+        ),
+        r#"{"flat": {"edge": 0}, "right_arc": {"edge": 1}, "left_arc": {"edge": 2}, "top": {"point": [0, 0.02]}}"#,
+        "flat",
+    );
+    let out = tempfile::tempdir().unwrap();
+    let (_, m) = mesh(&text, out.path());
+    assert_on_circle(&m, &["right_arc", "left_arc"]);
+    // the point piece is one node, at (0, R)
+    let top = m.group("top").expect("the point piece's group");
+    assert_eq!(top.nodes.len(), 1, "{:?}", top.nodes);
+    let p = m.nodes[top.nodes[0] as usize];
+    assert!(
+        p[0].abs() <= 1e-9 * R && (p[1] - R).abs() <= 1e-9 * R,
+        "top at {p:?}"
+    );
+    // the crack's mouth: its face nodes at the arc's 60 deg point (both copies), on the circle
+    let on_mouth: Vec<[f64; 2]> = m
+        .nodes
+        .iter()
+        .copied()
+        .filter(|q| (q[0] - mouth[0]).hypot(q[1] - mouth[1]) <= 1e-9 * R)
+        .collect();
+    assert_eq!(
+        on_mouth.len(),
+        2,
+        "the mouth node and its copy: {on_mouth:?}"
+    );
+    assert_eq!(m.tips.len(), 1);
+    // the crack opens the arc at the mouth: still one piece
+    assert_eq!(tearpath::mesh::pieces::count(&m), 1);
+}
+
+/// A plate whose right side is an arc bulging out, in tension along y, with an edge crack
+/// from the left side at mid-height: mode I by symmetry, the crack runs along y = 5 mm and
+/// meets the arc, where it ends (on the circle itself, not its chord) as a mouth, and the
+/// plate is in two pieces. Quasi-static (LEFM), about 15 increments.
+///
+/// ```text
+///   (0,10) +------------+ (20,10)   top: displaced along y, held along x
+///          |             `.
+///   mouth  |=====>         )  arc round (15, 5), r = sqrt(50) mm: its rightmost point
+///          |             ,'         (22.07, 5) mm
+///    (0,0) +------------+ (20,0)    bottom: fixed
+/// ```
+#[test]
+fn a_crack_that_reaches_an_arc_ends_on_the_circle_and_separates_the_plate() {
+    use tearpath::propagate::{run, RunOptions, RunStatus};
+    let text = r#"{
+  "name": "plate_with_an_arc_side",
+  "geometry": {
+    "outer": [[0, 0], [0.02, 0], [0.02, 0.01], [0, 0.01]],
+    "arcs": [{"edge": 1, "center": [0.015, 0.005], "turn": "ccw"}],
+    "cracks": [{"points": [[0, 0.005], [0.002, 0.005]], "start": "mouth", "end": "tip"}]
+  },
+  "boundaries": {"bottom": {"edge": 0}, "top": {"edge": 2}},
+  "thickness": 0.005,
+  "material": {"model": "linear_elastic", "young_modulus": 3e9, "poisson_ratio": 0.35, "density": 1190},
+  "cohesive": {"strength": 6e7, "fracture_energy": 400},
+  "loads": [
+    {"type": "fixed", "boundary": "bottom", "components": ["x", "y"]},
+    {"type": "fixed", "boundary": "top", "components": ["x"]},
+    {"type": "displacement", "boundary": "top", "component": "y", "velocity": 0.01, "ramp_time": 1e-3}
+  ],
+  "mesh": {"size_tip": 0.00025, "size_crack": 0.0005, "size_far": 0.002, "tip_radius": 0.004},
+  "solver": {"end_time": 1.0, "method": "quasi_static"},
+  "propagation": {"increment_length": 0.0015, "ring_radii": [0.001], "trigger_radius": 0.00025, "max_increments": 40}
+}"#;
+    let case = Case::from_json(text, Path::new("arc_side.json")).expect("valid case");
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("run");
+    let s = run(&case, &dir, &RunOptions::default()).expect("the case runs to its end");
+    assert_eq!(s.status, RunStatus::Finished, "{}", s.reason);
+    assert!(
+        s.reason.contains("separate the body into 2 pieces"),
+        "{}",
+        s.reason
+    );
+    assert_eq!(s.pieces, 2);
+    let text = std::fs::read_to_string(dir.join("path.json")).unwrap();
+    let path: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let pts: Vec<[f64; 2]> = serde_json::from_value(path["cracks"][0]["points"].clone()).unwrap();
+    let end = pts[pts.len() - 1];
+    let (c, r) = ([0.015, 0.005], 50f64.sqrt() * 1e-3);
+    let d = (end[0] - c[0]).hypot(end[1] - c[1]);
+    assert!(
+        (d - r).abs() <= 1e-12,
+        "the end {end:?} is {:e} m off the circle",
+        d - r
+    );
+    // beyond the chord x = 20 mm: on the arc, not on the straight edge it replaces
+    assert!(end[0] > 0.0215, "end {end:?}");
+    // mode I by symmetry: along y = 5 mm within 1% of the 20 mm growth
+    for p in &pts {
+        assert!((p[1] - 0.005).abs() < 0.01 * 0.02, "off the line: {p:?}");
+    }
 }

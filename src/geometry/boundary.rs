@@ -2,12 +2,18 @@
 //! of a hole (crack mouths, point pieces, edge_part ends), the point of such a spot, the
 //! points the outer loop gets besides its vertices ([`outer_loop_marks`]), and the first
 //! crossing of a crack increment with the boundary.
+//!
+//! The outer loop may have circular arcs (`geometry.arcs`, [`super::curve`]): every
+//! function that takes `arcs` locates, crosses and places points on the arc itself, with
+//! the arc's parameter (linear in angle). Without arcs the results are, to the bit, the
+//! polygon's (the straight edges use the same formulas).
 
 use std::collections::BTreeMap;
 use std::fmt;
 
+use super::curve::Loop;
 use super::primitives::{cross_vec, project_on_segment};
-use crate::case::{dist, BoundaryPiece, Crack, CrackEnd, Hole, Point};
+use crate::case::{dist, Arc, BoundaryPiece, Crack, CrackEnd, Hole, Point};
 
 /// Where a point lies on the outer polygon: the nearest edge (lowest index on ties), the
 /// parameter t along it (0 at `outer[edge]`, 1 at `outer[edge + 1]`) and the distance \[m\].
@@ -47,13 +53,35 @@ pub fn locate_on_hole(h: &Hole, p: Point) -> (HoleSpot, f64) {
     }
 }
 
-/// The point \[m\] of a boundary spot found by [`locate_mouth`].
-pub fn spot_point(outer: &[Point], holes: &[Hole], spot: MouthSpot) -> Point {
+/// Where a point lies on the outer loop with its `arcs` (none: the polygon): as
+/// [`locate_on_outer`], t being the arc's parameter on an arc edge.
+pub fn locate_on_outer_loop(outer: &[Point], arcs: &[Arc], p: Point) -> (usize, f64, f64) {
+    if outer_arcs(arcs) {
+        Loop::new(outer, arcs, None).locate(p)
+    } else {
+        locate_on_outer(outer, p)
+    }
+}
+
+/// Are any of `arcs` on the outer loop (arcs with a `hole` are the holes')?
+fn outer_arcs(arcs: &[Arc]) -> bool {
+    arcs.iter().any(|a| a.hole.is_none())
+}
+
+/// The point \[m\] of a boundary spot found by [`locate_mouth`] (on the arc itself where
+/// the outer edge is one of `arcs`).
+pub fn spot_point(outer: &[Point], arcs: &[Arc], holes: &[Hole], spot: MouthSpot) -> Point {
     let on = |poly: &[Point], edge: usize, t: f64| {
         let (a, b) = (poly[edge], poly[(edge + 1) % poly.len()]);
         [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
     };
     match spot {
+        MouthSpot::Outer { edge, t } if outer_arcs(arcs) => {
+            match Loop::new(outer, arcs, None).edges.get(edge) {
+                Some(e) => e.at(t),
+                None => on(outer, edge, t),
+            }
+        }
         MouthSpot::Outer { edge, t } => on(outer, edge, t),
         MouthSpot::Hole { hole, spot } => match (&holes[hole], spot) {
             (Hole::Polygon { points }, HoleSpot::Edge { edge, t }) => on(points, edge, t),
@@ -78,8 +106,8 @@ pub enum MouthSpot {
 
 /// The boundary spot nearest to p (outer boundary first, then holes in order) and its
 /// distance \[m\].
-pub fn locate_mouth(outer: &[Point], holes: &[Hole], p: Point) -> (MouthSpot, f64) {
-    let (edge, t, d) = locate_on_outer(outer, p);
+pub fn locate_mouth(outer: &[Point], arcs: &[Arc], holes: &[Hole], p: Point) -> (MouthSpot, f64) {
+    let (edge, t, d) = locate_on_outer_loop(outer, arcs, p);
     let mut best = (MouthSpot::Outer { edge, t }, d);
     for (hole, h) in holes.iter().enumerate() {
         let (spot, d) = locate_on_hole(h, p);
@@ -136,9 +164,11 @@ pub struct LoopMark<'c> {
 /// point pieces and the ends of the edge parts by name (`from` before `to`; an edge part on
 /// an edge that does not exist is left out). The `.geo` writer puts a vertex at each (those
 /// within `on_boundary` of each other or of a polygon vertex share it); [`super::validate`]
-/// checks that they are merged or clearly apart. Every crack has at least one point.
+/// checks that they are merged or clearly apart. Every crack has at least one point. On an
+/// edge that is one of `arcs`, t is the arc's parameter (linear in angle).
 pub fn outer_loop_marks<'c>(
     outer: &[Point],
+    arcs: &[Arc],
     holes: &[Hole],
     cracks: &[Crack],
     boundaries: &'c BTreeMap<String, BoundaryPiece>,
@@ -154,7 +184,7 @@ pub fn outer_loop_marks<'c>(
             if e != CrackEnd::Mouth {
                 continue;
             }
-            if let (MouthSpot::Outer { edge, t }, d) = locate_mouth(outer, holes, p) {
+            if let (MouthSpot::Outer { edge, t }, d) = locate_mouth(outer, arcs, holes, p) {
                 if d <= on_boundary {
                     let kind = LoopMarkKind::Mouth { crack: c, end };
                     marks.push(LoopMark {
@@ -170,7 +200,7 @@ pub fn outer_loop_marks<'c>(
     for (name, piece) in boundaries {
         match piece {
             BoundaryPiece::Point(p) => {
-                let (edge, t, _) = locate_on_outer(outer, *p);
+                let (edge, t, _) = locate_on_outer_loop(outer, arcs, *p);
                 let kind = LoopMarkKind::PointPiece(name);
                 marks.push(LoopMark {
                     edge,
@@ -181,7 +211,10 @@ pub fn outer_loop_marks<'c>(
             }
             BoundaryPiece::EdgePart { edge, from, to } if *edge < n => {
                 for (is_from, p) in [(true, from), (false, to)] {
-                    let (t, _) = project_on_segment(*p, outer[*edge], outer[(edge + 1) % n]);
+                    let (t, _) = match arcs.iter().find(|a| a.hole.is_none() && a.edge == *edge) {
+                        Some(_) => Loop::new(outer, arcs, None).edges[*edge].project(*p),
+                        None => project_on_segment(*p, outer[*edge], outer[(edge + 1) % n]),
+                    };
                     let kind = LoopMarkKind::EdgePartEnd {
                         name,
                         from: is_from,
@@ -221,6 +254,7 @@ pub struct BoundaryHit {
 /// |a + t (b - a) - centre|^2 = r^2, the smallest root in (0, 1].
 pub fn first_boundary_hit(
     outer: &[Point],
+    arcs: &[Arc],
     holes: &[Hole],
     a: Point,
     b: Point,
@@ -247,7 +281,20 @@ pub fn first_boundary_hit(
             }
         }
     };
-    polygon(outer, &mut hits, &|edge, t| MouthSpot::Outer { edge, t });
+    if outer_arcs(arcs) {
+        let mut on_edge = Vec::new();
+        for (edge, e) in Loop::new(outer, arcs, None).edges.iter().enumerate() {
+            on_edge.clear();
+            e.segment_crossings(a, b, &mut on_edge);
+            hits.extend(
+                on_edge
+                    .iter()
+                    .map(|&(t, u)| (t, MouthSpot::Outer { edge, t: u })),
+            );
+        }
+    } else {
+        polygon(outer, &mut hits, &|edge, t| MouthSpot::Outer { edge, t });
+    }
     for (h, hole) in holes.iter().enumerate() {
         match hole {
             Hole::Polygon { points } => polygon(points, &mut hits, &|edge, t| MouthSpot::Hole {
@@ -307,14 +354,14 @@ mod tests {
             },
         ];
         // from inside to beyond the right edge: hits edge 1 at x = 1, t = 0.8 / 1.0
-        let h = first_boundary_hit(&SQUARE, &holes, [0.2, 0.9], [1.2, 0.9]).unwrap();
+        let h = first_boundary_hit(&SQUARE, &[], &holes, [0.2, 0.9], [1.2, 0.9]).unwrap();
         assert!(
             (h.t - 0.8).abs() < 1e-12 && (h.point[0] - 1.0).abs() < 1e-12,
             "{h:?}"
         );
         assert!(matches!(h.spot, MouthSpot::Outer { edge: 1, t } if (t - 0.9).abs() < 1e-12));
         // towards the circle: the near root, at x = 0.4 (angle 180 deg)
-        let h = first_boundary_hit(&SQUARE, &holes, [0.1, 0.5], [0.9, 0.5]).unwrap();
+        let h = first_boundary_hit(&SQUARE, &[], &holes, [0.1, 0.5], [0.9, 0.5]).unwrap();
         assert!((h.point[0] - 0.4).abs() < 1e-12, "{h:?}");
         match h.spot {
             MouthSpot::Hole {
@@ -326,7 +373,7 @@ mod tests {
             other => panic!("{other:?}"),
         }
         // into the square hole through its left edge (edge 3, from (0.7, 0.3) to (0.7, 0.1))
-        let h = first_boundary_hit(&SQUARE, &holes, [0.6, 0.2], [0.8, 0.2]).unwrap();
+        let h = first_boundary_hit(&SQUARE, &[], &holes, [0.6, 0.2], [0.8, 0.2]).unwrap();
         assert!(matches!(
             h.spot,
             MouthSpot::Hole {
@@ -347,17 +394,17 @@ mod tests {
         check(&[c], &[]).unwrap();
         // staying inside, and starting on the boundary going inwards: no hit
         assert_eq!(
-            first_boundary_hit(&SQUARE, &holes, [0.1, 0.9], [0.3, 0.9]),
+            first_boundary_hit(&SQUARE, &[], &holes, [0.1, 0.9], [0.3, 0.9]),
             None
         );
         assert_eq!(
-            first_boundary_hit(&SQUARE, &[], [0.0, 0.5], [0.3, 0.5]),
+            first_boundary_hit(&SQUARE, &[], &[], [0.0, 0.5], [0.3, 0.5]),
             None
         );
     }
 
     fn h_point(outer: &[Point], a: Point, b: Point) -> Point {
-        first_boundary_hit(outer, &[], a, b).unwrap().point
+        first_boundary_hit(outer, &[], &[], a, b).unwrap().point
     }
 
     #[test]
@@ -367,14 +414,14 @@ mod tests {
             center: [0.5, 0.5],
             radius: 0.1,
         }];
-        let (spot, d) = locate_mouth(&outer, &holes, [0.98, 0.3]);
-        let q = spot_point(&outer, &holes, spot);
+        let (spot, d) = locate_mouth(&outer, &[], &holes, [0.98, 0.3]);
+        let q = spot_point(&outer, &[], &holes, spot);
         assert!(
             (d - 0.02).abs() < 1e-12 && (q[0] - 1.0).abs() < 1e-12 && (q[1] - 0.3).abs() < 1e-12,
             "{q:?}"
         );
-        let (spot, d) = locate_mouth(&outer, &holes, [0.5, 0.65]);
-        let q = spot_point(&outer, &holes, spot);
+        let (spot, d) = locate_mouth(&outer, &[], &holes, [0.5, 0.65]);
+        let q = spot_point(&outer, &[], &holes, spot);
         assert!(
             (d - 0.05).abs() < 1e-12 && (q[0] - 0.5).abs() < 1e-12 && (q[1] - 0.6).abs() < 1e-12,
             "{q:?}"
@@ -400,7 +447,7 @@ mod tests {
             let (from, to) = ([0.6, 0.0], [0.2, 0.0]);
             b.insert(name.to_string(), BoundaryPiece::EdgePart { edge, from, to });
         }
-        let m = outer_loop_marks(&SQUARE, &holes, &cracks, &b, 1e-7);
+        let m = outer_loop_marks(&SQUARE, &[], &holes, &cracks, &b, 1e-7);
         let kinds: Vec<String> = m.iter().map(|m| m.kind.to_string()).collect();
         assert_eq!(
             kinds,

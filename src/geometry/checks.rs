@@ -33,7 +33,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-use super::boundary::{locate_mouth, locate_on_outer, outer_loop_marks};
+use super::boundary::{locate_mouth, outer_loop_marks};
 use super::curve::{ArcGeom, Edge, Loop};
 use super::primitives::{
     bbox_diagonal, circle_segment_distance, fmt_pt, fmt_seg, point_in_polygon,
@@ -246,8 +246,8 @@ pub fn validate_parts(
 
 /// [`validate_parts`] for an outer loop some of whose edges are circular `arcs`: the
 /// cracks keep clear of the arcs themselves and lie inside the loop they bound; and
-/// ([`check_arcs`]) both ends of every arc lie on its circle and nothing is inserted into
-/// an arc edge (mouths, point pieces and edge_part ends on arcs are not supported yet).
+/// ([`check_arcs`]) both ends of every arc lie on its circle; mouths, point pieces and
+/// edge_part ends on an arc are measured against the arc itself.
 pub fn validate_parts_with_arcs(
     outer: &[Point],
     arcs: &[Arc],
@@ -281,9 +281,9 @@ pub fn validate_parts_with_arcs(
     let tol = Tolerances::for_body(outer, size_tip);
     let mut rep = Report { msgs: Vec::new() };
     check_polygon(outer, "outer polygon", &tol, &mut rep);
-    check_arcs(outer, arcs, holes, cracks, boundaries, &tol, &mut rep);
+    check_arcs(outer, arcs, &tol, &mut rep);
     check_holes(outer, arcs, holes, &tol, &mut rep);
-    check_boundaries(outer, holes, boundaries, &tol, &mut rep);
+    check_boundaries(outer, arcs, holes, boundaries, &tol, &mut rep);
     // structural problems of the cracks make the geometric tests meaningless
     let mut structural = false;
     for (c, crack) in cracks.iter().enumerate() {
@@ -304,7 +304,7 @@ pub fn validate_parts_with_arcs(
     }
     if !structural {
         check_cracks(outer, arcs, holes, cracks, &tol, &mut rep);
-        check_loop_spacing(outer, holes, cracks, boundaries, &tol, &mut rep);
+        check_loop_spacing(outer, arcs, holes, cracks, boundaries, &tol, &mut rep);
     }
     rep.finish()
 }
@@ -503,12 +503,14 @@ fn holes_overlap(a: &Hole, b: &Hole, tol: &Tolerances) -> bool {
 /// the violations into `rep`.
 fn check_boundaries(
     outer: &[Point],
+    arcs: &[Arc],
     holes: &[Hole],
     boundaries: &BTreeMap<String, BoundaryPiece>,
     tol: &Tolerances,
     rep: &mut Report,
 ) {
     let n = outer.len();
+    let outer_loop = Loop::new(outer, arcs, None);
     for (name, piece) in boundaries {
         if reserved_name(name) {
             rep.push(format!(
@@ -533,7 +535,7 @@ fn check_boundaries(
                 }
                 let (a, b) = (outer[*edge], outer[(edge + 1) % n]);
                 for (label, p) in [("from", from), ("to", to)] {
-                    let d = point_segment_distance(*p, a, b);
+                    let d = outer_loop.edges[*edge].distance(*p);
                     if d.is_nan() || d > tol.on_boundary {
                         rep.push(format!(
                             "boundary piece `{name}`: `{label}` point {} is not on outer edge {edge} {} \
@@ -554,7 +556,7 @@ fn check_boundaries(
                 }
             }
             BoundaryPiece::Point(p) => {
-                let (e, _, d) = locate_on_outer(outer, *p);
+                let (e, _, d) = outer_loop.locate(*p);
                 if d.is_nan() || d > tol.on_boundary {
                     rep.push(format!(
                         "boundary piece `{name}`: point {} is not on the outer boundary \
@@ -599,6 +601,7 @@ fn check_cracks(
     check_crack_points(
         &Loop::new(outer, arcs, None),
         outer,
+        arcs,
         holes,
         cracks,
         tol,
@@ -629,6 +632,7 @@ fn crack_segments(cracks: &[Crack]) -> Vec<CrackSegment> {
 fn check_crack_points(
     outer_loop: &Loop,
     outer: &[Point],
+    arcs: &[Arc],
     holes: &[Hole],
     cracks: &[Crack],
     tol: &Tolerances,
@@ -658,7 +662,7 @@ fn check_crack_points(
             };
             match end {
                 Some((which, CrackEnd::Mouth)) => {
-                    let (_, d) = locate_mouth(outer, holes, *p);
+                    let (_, d) = locate_mouth(outer, arcs, holes, *p);
                     if d.is_nan() || d > tol.on_boundary {
                         rep.push(format!(
                             "crack {c} {which} is a mouth but point {j} {} is {d:e} m from the nearest \
@@ -817,6 +821,7 @@ fn check_tip_clearance(
 /// the scene and `tol`; writes the violations into `rep`.
 fn check_loop_spacing(
     outer: &[Point],
+    arcs: &[Arc],
     holes: &[Hole],
     cracks: &[Crack],
     boundaries: &BTreeMap<String, BoundaryPiece>,
@@ -838,17 +843,18 @@ fn check_loop_spacing(
             ),
         ));
     }
-    for m in outer_loop_marks(outer, holes, cracks, boundaries, tol.on_boundary) {
+    for m in outer_loop_marks(outer, arcs, holes, cracks, boundaries, tol.on_boundary) {
         marks.push((m.edge, m.t, format!("{} {}", m.kind, fmt_pt(m.at))));
     }
+    let outer_loop = Loop::new(outer, arcs, None);
     marks.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
     for w in marks.windows(2) {
         let ((e1, t1, l1), (e2, t2, l2)) = (&w[0], &w[1]);
         if e1 != e2 {
             continue;
         }
-        let len = dist(outer[*e1], outer[(e1 + 1) % n]);
-        let gap = (t2 - t1) * len;
+        // t is linear in length on a straight edge and in angle on an arc
+        let gap = (t2 - t1) * outer_loop.edges[*e1].length();
         if gap > tol.on_boundary && gap < tol.min_segment {
             rep.push(format!(
                 "on outer edge {e1}, {l1} and {l2} are {gap:e} m apart: closer than {:e} m makes a tiny \
@@ -860,21 +866,12 @@ fn check_loop_spacing(
 }
 
 /// The arcs of the outer loop (`geometry.arcs`): both ends of each on its circle within
-/// `on_boundary`, a radius above `min_segment`, and nothing inserted into an arc edge: no
-/// crack mouth, point piece or edge_part lies on one (not supported yet; a whole `edge`
-/// piece on an arc is). Arcs on holes are refused by the case validation. Reads the outer
-/// polygon, the arcs, the cracks and the boundary pieces; writes the violations into `rep`.
-fn check_arcs(
-    outer: &[Point],
-    arcs: &[Arc],
-    holes: &[Hole],
-    cracks: &[Crack],
-    boundaries: &BTreeMap<String, BoundaryPiece>,
-    tol: &Tolerances,
-    rep: &mut Report,
-) {
+/// `on_boundary` and a radius above `min_segment`. Crack mouths, point pieces and edge_part
+/// ends may lie on an arc (the `.geo` splits the arc there; their distance to the arc
+/// itself is checked with the other pieces). Arcs on holes are refused by the case
+/// validation. Reads the outer polygon and the arcs; writes the violations into `rep`.
+fn check_arcs(outer: &[Point], arcs: &[Arc], tol: &Tolerances, rep: &mut Report) {
     let n = outer.len();
-    let is_arc = |e: usize| arcs.iter().any(|a| a.hole.is_none() && a.edge == e);
     for (k, a) in arcs.iter().enumerate() {
         if a.hole.is_some() || a.edge >= n {
             rep.push(format!("arc {k} is not on an edge of the outer polygon"));
@@ -893,30 +890,6 @@ fn check_arcs(
                 tol.on_boundary,
                 tol.min_segment
             ));
-        }
-    }
-    for m in outer_loop_marks(outer, holes, cracks, boundaries, tol.on_boundary) {
-        let len = dist(outer[m.edge], outer[(m.edge + 1) % n]);
-        let on_vertex = m.t.min(1.0 - m.t) * len <= tol.on_boundary;
-        if is_arc(m.edge) && !on_vertex {
-            rep.push(format!(
-                "{} {} lies on outer edge {}, an arc: mouths, point pieces and edge_part ends on \
-                 arcs are not supported yet (put it on a vertex or a straight edge)",
-                m.kind,
-                fmt_pt(m.at),
-                m.edge
-            ));
-        }
-    }
-    for (name, piece) in boundaries {
-        if let BoundaryPiece::EdgePart { edge, .. } = piece {
-            if is_arc(*edge) {
-                rep.push(format!(
-                    "boundary `{}` is an edge_part of outer edge {edge}, an arc: not supported \
-                     yet (use the whole edge)",
-                    name.escape_debug()
-                ));
-            }
         }
     }
 }

@@ -69,7 +69,7 @@ fn end_point(g: &Geometry, c: usize, end: usize) -> Point {
 /// cracks of `g`; meant for mouths (for a tip it is only the nearest thing).
 pub fn end_touch(g: &Geometry, c: usize, end: usize) -> (Touch, f64) {
     let p = end_point(g, c, end);
-    let (spot, d) = locate_mouth(&g.outer, &g.holes, p);
+    let (spot, d) = locate_mouth(&g.outer, &g.arcs, &g.holes, p);
     let mut best = match spot {
         MouthSpot::Outer { .. } => (Touch::Outer, d),
         MouthSpot::Hole { hole, .. } => (Touch::Hole(hole), d),

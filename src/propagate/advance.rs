@@ -140,7 +140,7 @@ pub fn advance_tip(
         tip[0] + (da + margin) * dir[0],
         tip[1] + (da + margin) * dir[1],
     ];
-    if let Some(hit) = geometry::first_boundary_hit(&g.outer, &g.holes, tip, reach) {
+    if let Some(hit) = geometry::first_boundary_hit(&g.outer, &g.arcs, &g.holes, tip, reach) {
         return Ok(TipStep {
             point: hit.point,
             cut: true,
@@ -172,10 +172,10 @@ pub fn advance_tip(
         }
     }
     // Too close to the boundary sideways (running along it): end on its nearest point.
-    let (spot, d) = geometry::locate_mouth(&g.outer, &g.holes, point);
+    let (spot, d) = geometry::locate_mouth(&g.outer, &g.arcs, &g.holes, point);
     if d < margin {
         return Ok(TipStep {
-            point: geometry::spot_point(&g.outer, &g.holes, spot),
+            point: geometry::spot_point(&g.outer, &g.arcs, &g.holes, spot),
             cut: true,
         });
     }

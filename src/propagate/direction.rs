@@ -130,8 +130,12 @@ fn tip_k(
         return Err("finite strain: the interaction integral is small-strain".into());
     }
     let prop = &case.propagation;
-    let (_, clearance) =
-        crate::geometry::locate_mouth(&geometry.outer, &geometry.holes, tip.position);
+    let (_, clearance) = crate::geometry::locate_mouth(
+        &geometry.outer,
+        &geometry.arcs,
+        &geometry.holes,
+        tip.position,
+    );
     let ring_out = prop.ring_radii.iter().copied().fold(0.0, f64::max);
     let h = case.mesh.size_tip;
     let Some(radius) = kink::domain_radius(ring_out, h, clearance) else {

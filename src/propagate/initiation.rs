@@ -446,9 +446,18 @@ impl Run<'_> {
         let (load_u, load_f) = load_point(case, solver);
         for (s, sigma_at_trigger) in sites {
             let crack = self.geometry.cracks.len();
-            let (spot, _) =
-                geometry::locate_mouth(&self.geometry.outer, &self.geometry.holes, s.point);
-            let mouth = geometry::spot_point(&self.geometry.outer, &self.geometry.holes, spot);
+            let (spot, _) = geometry::locate_mouth(
+                &self.geometry.outer,
+                &self.geometry.arcs,
+                &self.geometry.holes,
+                s.point,
+            );
+            let mouth = geometry::spot_point(
+                &self.geometry.outer,
+                &self.geometry.arcs,
+                &self.geometry.holes,
+                spot,
+            );
             let mut tip = [mouth[0] + da * s.heading[0], mouth[1] + da * s.heading[1]];
             let mut end = CrackEnd::Tip;
             let margin = super::CUT_MARGIN * case.mesh.size_tip;
@@ -459,6 +468,7 @@ impl Run<'_> {
             // (a contact at the mouth itself is no hit)
             if let Some(hit) = geometry::first_boundary_hit(
                 &self.geometry.outer,
+                &self.geometry.arcs,
                 &self.geometry.holes,
                 mouth,
                 reach,

@@ -195,7 +195,7 @@ fn mouth_spots(g: &Geometry) -> Vec<[Option<MouthSpot>; 2]> {
         .iter()
         .map(|cr| {
             let spot = |e: CrackEnd, p: Point| {
-                (e == CrackEnd::Mouth).then(|| locate_mouth(&g.outer, &g.holes, p).0)
+                (e == CrackEnd::Mouth).then(|| locate_mouth(&g.outer, &g.arcs, &g.holes, p).0)
             };
             [
                 spot(cr.start, cr.points[0]),
@@ -264,7 +264,14 @@ struct OuterLoop<'c> {
 fn outer_loop<'c>(shapes: &mut Shapes, case: &'c Case, g: &Geometry, tol: f64) -> OuterLoop<'c> {
     let mut mark_of_mouth: Vec<((usize, usize), usize)> = Vec::new();
     let mut mark_of_piece: BTreeMap<&str, Vec<usize>> = BTreeMap::new();
-    let loop_marks = outer_loop_marks(&g.outer, &g.holes, &g.cracks, &case.boundaries, tol);
+    let loop_marks = outer_loop_marks(
+        &g.outer,
+        &g.arcs,
+        &g.holes,
+        &g.cracks,
+        &case.boundaries,
+        tol,
+    );
     let mut marks: Vec<Mark> = Vec::with_capacity(loop_marks.len());
     for (i, m) in loop_marks.iter().enumerate() {
         match m.kind {
@@ -373,7 +380,7 @@ fn hole_loops(
 
 /// Split the closed polygon `poly` at the marks and add its points and lines; an edge with
 /// an arc in `arcs` (one entry per edge, or none) is written as circle arcs instead
-/// ([`arc_edge`]; validation keeps marks off arc edges). Returns the point tag of each mark
+/// ([`arc_edge`], split at the marks on it as a straight edge is). Returns the point tag of each mark
 /// (marks closer than `tol` to a vertex or to each other share a point) and, per edge, its
 /// curves in order.
 fn split_polygon(
@@ -393,84 +400,85 @@ fn split_polygon(
     let mut mark_tag = vec![0; marks.len()];
     let mut edges = Vec::with_capacity(n);
     for i in 0..n {
-        if let Some(arc) = arcs.get(i).copied().flatten() {
-            edges.push(arc_edge(
-                b,
-                &arc,
-                [vtag(i), vtag(i + 1)],
-                &format!("{what} edge {i}"),
-            ));
-            continue;
-        }
-        let (a, c) = (poly[i], poly[(i + 1) % n]);
-        let len = dist(a, c);
+        let arc = arcs.get(i).copied().flatten();
+        let len = match &arc {
+            Some(arc) => arc.length(),
+            None => dist(poly[i], poly[(i + 1) % n]),
+        };
         let mut on: Vec<usize> = (0..marks.len()).filter(|&k| marks[k].edge == i).collect();
         on.sort_by(|&x, &y| marks[x].t.total_cmp(&marks[y].t));
-        let (mut prev_tag, mut prev_t) = (vtag(i), 0.0);
-        let mut curves = Vec::new();
+        // the edge's vertices: its ends and the marks clearly inside it (t, tag)
+        let mut stops = vec![(0.0, vtag(i))];
         for k in on {
-            let t = marks[k].t;
+            let (t, (prev_t, prev_tag)) = (marks[k].t, stops[stops.len() - 1]);
             if (t - prev_t) * len <= tol {
                 mark_tag[k] = prev_tag;
             } else if (1.0 - t) * len <= tol {
                 mark_tag[k] = vtag(i + 1);
             } else {
-                let tag = b.point(
-                    marks[k].at,
-                    format!("{} on {what} edge {i}", marks[k].label),
-                );
-                let line = b.curve(
-                    CurveDef::Line(prev_tag, tag),
-                    format!("{what} edge {i}, t {prev_t:.6} .. {t:.6}"),
-                );
-                curves.push(EdgeCurve {
-                    tag: line,
-                    t0: prev_t,
-                    t1: t,
-                });
+                // on an arc the vertex is the arc's point (the mark is within the
+                // validation tolerance of it), so that gmsh's circle pieces have one radius
+                let at = arc.map_or(marks[k].at, |arc| arc.at(t));
+                let tag = b.point(at, format!("{} on {what} edge {i}", marks[k].label));
                 mark_tag[k] = tag;
-                (prev_tag, prev_t) = (tag, t);
+                stops.push((t, tag));
             }
         }
-        let line = b.curve(
-            CurveDef::Line(prev_tag, vtag(i + 1)),
-            format!("{what} edge {i}, t {prev_t:.6} .. 1"),
-        );
-        curves.push(EdgeCurve {
-            tag: line,
-            t0: prev_t,
-            t1: 1.0,
-        });
+        stops.push((1.0, vtag(i + 1)));
+        let curves = match &arc {
+            Some(arc) => arc_edge(b, arc, &stops, &format!("{what} edge {i}")),
+            None => stops
+                .windows(2)
+                .map(|w| {
+                    let ((t0, from), (t1, to)) = (w[0], w[1]);
+                    let last = if t1 == 1.0 {
+                        "1".to_string()
+                    } else {
+                        format!("{t1:.6}")
+                    };
+                    let tag = b.curve(
+                        CurveDef::Line(from, to),
+                        format!("{what} edge {i}, t {t0:.6} .. {last}"),
+                    );
+                    EdgeCurve { tag, t0, t1 }
+                })
+                .collect(),
+        };
         edges.push(curves);
     }
     (mark_tag, edges)
 }
 
-/// The curves of an arc edge from point tag `ends[0]` to `ends[1]`: its centre point, and
+/// The curves of an arc edge through its `stops` (parameter, point tag; the edge's ends
+/// first and last, the marks on it between): its centre point, and between two stops
 /// `Circle` pieces of at most 90 degrees (gmsh wants each below 180) through points on the
 /// arc. Reads the arc; writes the points and curves into `b`.
-fn arc_edge(b: &mut Shapes, arc: &ArcGeom, ends: [usize; 2], what: &str) -> Vec<EdgeCurve> {
+fn arc_edge(b: &mut Shapes, arc: &ArcGeom, stops: &[(f64, usize)], what: &str) -> Vec<EdgeCurve> {
     let c_tag = b.point(arc.center, format!("centre of {what} (arc)"));
-    let pieces = (arc.sweep.abs() / std::f64::consts::FRAC_PI_2)
-        .ceil()
-        .max(1.0) as usize;
-    let mut prev = ends[0];
-    (1..=pieces)
-        .map(|k| {
-            let (t0, t1) = ((k - 1) as f64 / pieces as f64, k as f64 / pieces as f64);
+    let mut curves = Vec::new();
+    for w in stops.windows(2) {
+        let ((s0, from), (s1, to)) = (w[0], w[1]);
+        let pieces = (arc.sweep.abs() * (s1 - s0) / std::f64::consts::FRAC_PI_2)
+            .ceil()
+            .max(1.0) as usize;
+        let mut prev = from;
+        for k in 1..=pieces {
+            let t0 = s0 + (s1 - s0) * (k - 1) as f64 / pieces as f64;
+            let t1 = s0 + (s1 - s0) * k as f64 / pieces as f64;
             let next = if k == pieces {
-                ends[1]
+                to
             } else {
-                b.point(arc.at(t1), format!("{what} arc point {k}"))
+                b.point(arc.at(t1), format!("{what} arc point at t {t1:.6}"))
             };
             let tag = b.curve(
                 CurveDef::Arc(prev, c_tag, next),
                 format!("{what} (arc), t {t0:.6} .. {t1:.6}"),
             );
             prev = next;
-            EdgeCurve { tag, t0, t1 }
-        })
-        .collect()
+            curves.push(EdgeCurve { tag, t0, t1 });
+        }
+    }
+    curves
 }
 
 /// Add a circle hole split at the mouth angles; returns the point tag of each mouth and the
