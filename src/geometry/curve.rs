@@ -434,6 +434,16 @@ fn in_segment(arc: &ArcGeom, p: Point) -> bool {
     side(p) * side(m) > 0.0
 }
 
+/// The outer loop of `g` as a polygon for drawing (figures, frames): its vertices, with
+/// each arc sampled every 3 deg; without arcs, exactly `g.outer`.
+pub fn drawn_outline(g: &Geometry) -> Vec<Point> {
+    if g.arcs.iter().any(|a| a.hole.is_none()) {
+        Loop::outer(g).sample(3f64.to_radians())
+    } else {
+        g.outer.clone()
+    }
+}
+
 /// The loop of hole `h` of `g`: a polygon with its arcs, or `None` for a circle.
 pub fn hole_loop(g: &Geometry, h: usize) -> Option<Loop> {
     match g.holes.get(h)? {
@@ -523,5 +533,33 @@ mod tests {
         // straight loops locate as before
         let p = Loop::polygon(&sq);
         assert_eq!(p.locate([0.5, -0.2]), (0, 0.5, 0.2));
+    }
+
+    #[test]
+    fn the_drawn_outline_follows_the_arcs_and_is_the_polygon_without_them() {
+        let mut g = Geometry {
+            outer: vec![[-1.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
+            holes: Vec::new(),
+            cracks: Vec::new(),
+            arcs: Vec::new(),
+        };
+        assert_eq!(drawn_outline(&g), g.outer);
+        for edge in [1, 2] {
+            g.arcs.push(Arc {
+                hole: None,
+                edge,
+                center: [0.0, 0.0],
+                turn: Turn::Ccw,
+            });
+        }
+        let d = drawn_outline(&g);
+        // the flat edge's two ends, then 30 points every 3 deg on each quarter arc
+        assert_eq!(d.len(), 1 + 2 * 30, "{}", d.len());
+        for p in &d[1..] {
+            assert!(
+                (p[0].hypot(p[1]) - 1.0).abs() < 1e-15,
+                "{p:?} off the circle"
+            );
+        }
     }
 }

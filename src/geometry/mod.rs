@@ -24,7 +24,7 @@ pub use boundary::{
     spot_point, BoundaryHit, HoleSpot, LoopMark, LoopMarkKind, MouthSpot,
 };
 pub use checks::{reserved_name, validate, validate_parts, Tolerances};
-pub use curve::{hole_loop, ArcGeom, Edge, Loop};
+pub use curve::{drawn_outline, hole_loop, ArcGeom, Edge, Loop};
 pub use primitives::{
     bbox_diagonal, circle_polygon, circle_segment_distance, cross, cross_vec, fmt_pt, fmt_seg,
     point_in_polygon, point_segment_distance, project_on_segment, segment_distance,

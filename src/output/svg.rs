@@ -117,7 +117,8 @@ fn polyline(f: &Frame, pts: &[Point], closed: bool, style: &str) -> String {
 }
 
 fn outline(f: &Frame, g: &Geometry) -> String {
-    let mut s = polyline(f, &g.outer, true, "stroke=\"black\" stroke-width=\"1.5\"");
+    let drawn = crate::geometry::drawn_outline(g);
+    let mut s = polyline(f, &drawn, true, "stroke=\"black\" stroke-width=\"1.5\"");
     for h in &g.holes {
         match h {
             Hole::Circle { center, radius } => {
@@ -252,7 +253,7 @@ pub fn paths_svg_window(
 ) -> String {
     let f = match window {
         Some((lo, hi)) => Frame::new([lo, hi].into_iter(), w),
-        None => Frame::new(g.outer.iter().copied(), w),
+        None => Frame::new(crate::geometry::drawn_outline(g).into_iter(), w),
     };
     let mut s = f.header(w);
     let _ = writeln!(s, "<clipPath id=\"c\"><rect x=\"0\" y=\"0\" width=\"{w:.0}\" height=\"{:.0}\"/></clipPath><g clip-path=\"url(#c)\">", f.h);
@@ -310,7 +311,10 @@ pub fn plot_command(
     let case_path = case;
     let case = crate::case::Case::from_file(case)?;
     const COLOURS: [&str; 6] = ["#d00", "#06c", "#090", "#c60", "#909", "#000"];
-    let frame = Frame::new(case.geometry.outer.iter().copied(), WIDTH);
+    let frame = Frame::new(
+        crate::geometry::drawn_outline(&case.geometry).into_iter(),
+        WIDTH,
+    );
     if let Some(p) = case.geometry.outer.iter().find(|p| !frame.drawable(**p)) {
         return Err(crate::Error::Output(format!(
             "plot: {}: the body outline point ({:e}, {:e}) m does not map into a {WIDTH} px \

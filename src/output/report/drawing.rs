@@ -269,7 +269,8 @@ fn arrow(x: f64, y: f64, d: [f64; 2], colour: &str) -> String {
 
 /// The body outline and holes of `case` (black), for a run without a mesh on disk.
 pub fn outline(view: &View, case: &Case) -> String {
-    let mut s = path_lines(view, &[closed(&case.geometry.outer)], "#000", 1.5);
+    let drawn = crate::geometry::drawn_outline(&case.geometry);
+    let mut s = path_lines(view, &[closed(&drawn)], "#000", 1.5);
     for h in &case.geometry.holes {
         let pts = match h {
             crate::case::Hole::Circle { center, radius } => {

@@ -21,7 +21,7 @@ const BYTES_PER_TRIANGLE: usize = 40;
 /// first mesh.
 pub fn view(run: &RunFiles) -> Option<View> {
     if let Some(c) = &run.case {
-        if let Some(v) = View::new(c.geometry.outer.iter().copied()) {
+        if let Some(v) = View::new(crate::geometry::drawn_outline(&c.geometry).into_iter()) {
             return Some(v);
         }
     }
