@@ -16,6 +16,15 @@
 //!     two sectors                                          minus || plus   split
 //! ```
 //!
+//! At a T junction (a crack that ended on another, its mouth a vertex of the other's
+//! polyline) three crack edges cut the fan into three sectors, and the node gets two copies:
+//!
+//! ```text
+//!          left | right         crack B ends on crack A at v: sectors left, right
+//!       ========v========  A    (both on A's plus face, on either face of B) and below
+//!            below              (A's minus face); 3 sectors -> the original + 2 copies
+//! ```
+//!
 //! The walk is topological (which triangles share which edge), so kink angle does not
 //! matter: a 160 degree turn gives a 20 degree wedge sector like any other. A node with one
 //! sector (a tip) is not split and gets `crack_side = 2`. A node with k >= 2 sectors is
@@ -29,7 +38,10 @@
 //! lies on the plus side when its centroid c satisfies n . (c - x_a) > 0. This is exact for
 //! any kink: the centroid of a triangle lies strictly on the side of its own edge where its
 //! third vertex is. A sector's side is the vote of the triangles that contain one of the
-//! crack edges through v; all votes must agree (an error otherwise).
+//! crack edges through v; the votes of one crack must agree (an error otherwise). At a T
+//! junction a sector has votes from both cracks; its `crack_side` is its face on the crack
+//! that runs through the node (the other crack's faces are told apart by the pairs, which
+//! take each edge's two triangles' own copies).
 //!
 //! ## Boundary pieces at a split node
 //! An edge piece is a list of boundary edges; each lies in exactly one triangle, and the
@@ -371,8 +383,12 @@ fn fan_sectors(
 
 /// The face (-1 minus, +1 plus) of each of the `k_sec` sectors of crack node `v`: the vote
 /// of the fan triangles that hold a crack edge through v (`inc`), by [`side_of`] their
-/// centroid. Reads the nodes and triangles of `raw`, the fan, the crack edges and
-/// `sector_of`. An error if the votes of a sector disagree or a sector has none.
+/// centroid, taken per crack. At a T junction (module doc) a sector is bounded by edges of
+/// two cracks and gets a vote from each: its face is the one on the crack with the most
+/// edges through v (the crack that runs through the junction; ties: the lower index), and
+/// the other crack's vote is used only where that crack has none. Reads the nodes and
+/// triangles of `raw`, the fan, the crack edges and `sector_of`. An error if the votes of
+/// one crack in one sector disagree or a sector has none.
 fn sector_sides(
     raw: &RawMesh,
     v: NodeId,
@@ -384,9 +400,20 @@ fn sector_sides(
 ) -> Result<Vec<i8>> {
     let (xy, tris0) = (&raw.nodes, &raw.triangles);
     let pv = xy[v as usize];
-    let mut side = vec![0i8; k_sec];
+    // the cracks through v, the one with the most edges first
+    let mut cracks: Vec<(usize, usize)> = Vec::new(); // (crack, edges through v)
+    for &e in inc {
+        match cracks.iter_mut().find(|(c, _)| *c == edges[e].crack) {
+            Some(c) => c.1 += 1,
+            None => cracks.push((edges[e].crack, 1)),
+        }
+    }
+    cracks.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    // side_by[sector][rank of the crack in `cracks`]
+    let mut side_by = vec![vec![0i8; cracks.len()]; k_sec];
     for &e in inc {
         let ce = edges[e];
+        let rank = cracks.iter().position(|(c, _)| *c == ce.crack).unwrap_or(0);
         let (pa, pb) = (xy[ce.a as usize], xy[ce.b as usize]);
         let other = if ce.a == v { ce.b } else { ce.a };
         for (k, &t) in fan.iter().enumerate() {
@@ -394,19 +421,23 @@ fn sector_sides(
                 continue;
             }
             let s = side_of(pa, pb, centroid(xy, &tris0[t as usize]));
-            let sec = sector_of[k];
-            if side[sec] == 0 {
-                side[sec] = s;
-            } else if side[sec] != s {
+            let vote = &mut side_by[sector_of[k]][rank];
+            if *vote == 0 {
+                *vote = s;
+            } else if *vote != s {
                 return Err(Error::MeshCheck(format!(
                     "crack node {}: one sector of its triangle fan lies on both faces of \
-                     the crack (crack edges through it do not separate the fan; two \
-                     cracks meeting?)",
-                    fmt_pt(pv)
+                     crack {} (its crack edges through the node do not separate the fan)",
+                    fmt_pt(pv),
+                    ce.crack
                 )));
             }
         }
     }
+    let side: Vec<i8> = side_by
+        .iter()
+        .map(|votes| votes.iter().copied().find(|&s| s != 0).unwrap_or(0))
+        .collect();
     if let Some(s) = side.iter().position(|&s| s == 0) {
         return Err(Error::MeshCheck(format!(
             "crack node {}: sector {s} of its {k_sec} fan sectors touches no crack edge \

@@ -528,11 +528,126 @@ fn pieces_after_splits_of_edge_and_through_cracks() {
         split_pieces(&polar(&[(through_centre(18, 0, 4, 4), Mouth, Mouth)])),
         2
     );
-    // two cracks across, at right angles through the centre, would meet there: a T or X
-    // junction the fan walk refuses today (issue 15, merging), so only apart
+    // two cracks apart (the T junctions are in `t_junction_*` below)
     let b = polar(&[
         (through_centre(18, 0, 4, 4), Mouth, Mouth),
         (vec![(4, 9), (3, 9), (2, 9)], Mouth, Tip),
     ]);
     assert_eq!(split_pieces(&b), 2);
+}
+
+/// The T junction of issue 15 (merging): crack 1 runs from the outer ring down ray `j` and
+/// ends on crack 0 at the centre, a node inside crack 0 (a vertex of its mesh edges).
+///
+/// ```text
+///            (4, j)  crack 1 (mouth on the boundary ... mouth on crack 0)
+///              \
+///    ====0======o======0====   crack 0 along ray 18 -> ray 0 (t = +x, plus face above)
+///             centre: 3 sectors: above-left, above-right, below
+/// ```
+///
+/// Asserts: the centre has three coincident nodes, one on crack 0's minus face (the
+/// triangles below) and two on its plus face, each used only by the triangles of one
+/// sector (told apart by their centroid's polar angle against ray j); every other crack
+/// node but the tips has one copy; one pair per crack edge; every mesh check passes; the
+/// pieces of the split mesh are the geometry's count. Returns that count.
+fn assert_t_junction(crack0: (Vec<(usize, usize)>, CrackEnd, CrackEnd), j: usize) -> usize {
+    use CrackEnd::Mouth;
+    let mut path1: Vec<_> = (1..=RINGS).rev().map(|r| (r, j)).collect();
+    path1.push((0, 0));
+    let b = polar(&[crack0, (path1, Mouth, Mouth)]);
+    assert_eq!(crate::geometry::mouths(&b.geometry).last().map(|m| m.2), {
+        Some(crate::geometry::Touch::Crack(0))
+    });
+    let mesh = split_cracks(&b.raw, &b.geometry).unwrap();
+    let centre: Vec<NodeId> = (0..mesh.n_nodes() as NodeId)
+        .filter(|&v| mesh.nodes[v as usize] == [0.0, 0.0])
+        .collect();
+    assert_eq!(centre.len(), 3, "the junction node must have 3 copies");
+    let mut sides: Vec<i8> = centre
+        .iter()
+        .map(|&v| mesh.crack_side[v as usize])
+        .collect();
+    sides.sort();
+    assert_eq!(sides, [-1, 1, 1]);
+    // the sector of a triangle at the centre from its centroid's polar angle [deg]
+    let ray_j = 10.0 * j as f64;
+    let sector = |c: Point| {
+        let a = c[1].atan2(c[0]).to_degrees();
+        if a < 0.0 {
+            0 // below crack 0
+        } else if a < ray_j {
+            1
+        } else {
+            2
+        }
+    };
+    let mut copy_of_sector = [None; 3];
+    for t in &mesh.triangles {
+        if let Some(&v) = t.iter().find(|v| centre.contains(v)) {
+            let s = sector(centroid(&mesh.nodes, t));
+            let want = if s == 0 { -1 } else { 1 };
+            assert_eq!(mesh.crack_side[v as usize], want, "triangle {t:?}");
+            match copy_of_sector[s] {
+                None => copy_of_sector[s] = Some(v),
+                Some(w) => assert_eq!(w, v, "sector {s} uses two copies"),
+            }
+        }
+    }
+    let used: HashSet<_> = copy_of_sector.iter().flatten().collect();
+    assert_eq!(used.len(), 3, "each sector its own copy");
+    // node count: every crack node but the tips one copy, the junction two
+    let n_tips = mesh.tips.len();
+    let crack_nodes: usize = b.paths.iter().map(|p| p.len()).sum::<usize>() - 1; // centre twice
+    assert_eq!(mesh.n_nodes(), b.raw.nodes.len() + crack_nodes - n_tips + 1);
+    let n_edges: usize = b.paths.iter().map(|p| p.len() - 1).sum();
+    assert_eq!(mesh.pairs.len(), n_edges);
+    // crack 1's last pair: its faces are the two plus-face copies of crack 0
+    let last = mesh
+        .pairs
+        .iter()
+        .filter(|p| p.crack == 1)
+        .max_by(|a, b| a.s_mid.total_cmp(&b.s_mid))
+        .unwrap();
+    assert!(centre.contains(&last.nodes[1]) && centre.contains(&last.nodes[3]));
+    assert_ne!(last.nodes[1], last.nodes[3]);
+    assert_eq!(mesh.crack_side[last.nodes[1] as usize], 1);
+    assert_eq!(mesh.crack_side[last.nodes[3] as usize], 1);
+    let stats = check(&mesh, &b.geometry, Some(1.0)).unwrap();
+    assert!((stats.area_m2 - area_of_polygon(&b.geometry.outer)).abs() < 1e-9);
+    split_pieces(&b)
+}
+
+#[test]
+fn t_junction_on_an_interior_crack_leaves_one_piece() {
+    use CrackEnd::Tip;
+    // at right angles, and at 60 deg to crack 0
+    assert_eq!(
+        assert_t_junction((through_centre(18, 0, 2, 2), Tip, Tip), 9),
+        1
+    );
+    assert_eq!(
+        assert_t_junction((through_centre(18, 0, 2, 2), Tip, Tip), 6),
+        1
+    );
+}
+
+#[test]
+fn t_junction_on_an_edge_crack_cuts_off_a_piece() {
+    use CrackEnd::{Mouth, Tip};
+    // crack 0 from the boundary at ray 18 to r = 2 on ray 0; crack 1 onto it: the sector
+    // between ray 18 and ray j is cut off
+    assert_eq!(
+        assert_t_junction((through_centre(18, 0, 4, 2), Mouth, Tip), 9),
+        2
+    );
+    assert_eq!(
+        assert_t_junction((through_centre(18, 0, 4, 2), Mouth, Tip), 6),
+        2
+    );
+    // crack 0 right across: three pieces
+    assert_eq!(
+        assert_t_junction((through_centre(18, 0, 4, 4), Mouth, Mouth), 9),
+        3
+    );
 }
