@@ -39,6 +39,7 @@ use super::primitives::{
     bbox_diagonal, circle_segment_distance, fmt_pt, fmt_seg, point_in_polygon,
     point_segment_distance, segment_distance,
 };
+use super::topology::junction;
 use crate::case::{dist, Arc, BoundaryPiece, Case, Crack, CrackEnd, Geometry, Hole, Point};
 use crate::error::{Error, Result};
 
@@ -224,7 +225,8 @@ pub fn validate(case: &Case, geometry: &Geometry) -> Result<()> {
 ///   lie on the outer boundary, edge_part ends on their edge;
 /// - per crack: no tiny segment (< [`Tolerances::min_segment`]), every point strictly inside
 ///   the body except mouths, which lie on the outer boundary or a hole (within
-///   [`Tolerances::on_boundary`]); no segment crosses or touches the boundary, a hole,
+///   [`Tolerances::on_boundary`]), or on an interior point of another crack (a T junction:
+///   a crack that ended on another); no segment crosses or touches the boundary, a hole,
 ///   another crack or a non-adjacent segment of its own crack; consecutive segments do not
 ///   fold back onto each other;
 /// - every tip (`tip` or `arrested` end) is at least `size_tip` from every line that does
@@ -605,7 +607,7 @@ fn check_cracks(
         rep,
     );
     check_segments_against_boundary(cracks, &bcurves, tol, rep);
-    check_segments_against_each_other(&segs, tol, rep);
+    check_segments_against_each_other(&segs, &junctions(cracks, tol), tol, rep);
     check_tip_clearance(cracks, &bcurves, &segs, tol, rep);
 }
 
@@ -621,6 +623,40 @@ fn crack_segments(cracks: &[Crack]) -> Vec<CrackSegment> {
                 .map(move |(s, w)| (c, s, w[0], w[1]))
         })
         .collect()
+}
+
+/// The segment (crack, segment) of a crack other than `c` that `p` lies on within `tol`
+/// \[m\], if any.
+fn on_crack_segment(cracks: &[Crack], c: usize, p: Point, tol: f64) -> Option<(usize, usize)> {
+    cracks.iter().enumerate().find_map(|(c2, cr)| {
+        (c2 != c).then_some(())?;
+        cr.points
+            .windows(2)
+            .position(|w| point_segment_distance(p, w[0], w[1]) <= tol)
+            .map(|s| (c2, s))
+    })
+}
+
+/// The T junctions of the scene: (crack, its mouth segment, the junction point, the other
+/// crack, the index of its vertex there) for every mouth that is an interior vertex of
+/// another crack ([`junction`]). Reads the cracks and `tol`.
+fn junctions(cracks: &[Crack], tol: &Tolerances) -> Vec<(usize, usize, Point, usize, usize)> {
+    let mut out = Vec::new();
+    for (c, cr) in cracks.iter().enumerate() {
+        let m = cr.points.len();
+        for (end, e, s, p) in [
+            (0, cr.start, 0, cr.points[0]),
+            (1, cr.end, m - 2, cr.points[m - 1]),
+        ] {
+            if e != CrackEnd::Mouth {
+                continue;
+            }
+            if let Some((j, v)) = junction(cracks, c, end, tol.on_boundary) {
+                out.push((c, s, p, j, v));
+            }
+        }
+    }
+    out
 }
 
 /// Step 1 of [`check_cracks`]: no tiny segment; mouths on the boundary (outer or a hole)
@@ -659,10 +695,26 @@ fn check_crack_points(
             match end {
                 Some((which, CrackEnd::Mouth)) => {
                     let (_, d) = locate_mouth(outer, holes, *p);
+                    let end = usize::from(j != 0);
                     if d.is_nan() || d > tol.on_boundary {
+                        if junction(cracks, c, end, tol.on_boundary).is_some() {
+                            continue; // a T junction: the mouth is a vertex of another crack
+                        }
+                        if let Some((c2, s2)) = on_crack_segment(cracks, c, *p, tol.on_boundary) {
+                            rep.push(format!(
+                                "crack {c} {which} is a mouth at {} on crack {c2} segment {s2}, \
+                                 but not at one of its interior points; a mouth on another \
+                                 crack must be one of that crack's points (a T junction), \
+                                 within {:e} m",
+                                fmt_pt(*p),
+                                tol.on_boundary
+                            ));
+                            continue;
+                        }
                         rep.push(format!(
                             "crack {c} {which} is a mouth but point {j} {} is {d:e} m from the nearest \
-                             boundary (outer or hole); a mouth must lie on it within {:e} m",
+                             boundary (outer or hole); a mouth must lie on it (or on an interior \
+                             point of another crack) within {:e} m",
                             fmt_pt(*p),
                             tol.on_boundary
                         ));
@@ -732,16 +784,41 @@ fn check_segments_against_boundary(
 
 /// Step 3 of [`check_cracks`]: no two segments (of one crack or of two) cross or touch;
 /// consecutive segments of one crack, which share a vertex, are tested without their parts
-/// within `tip_clearance` of it, so that a fold back is found. Reads `segs` and `tol`;
-/// writes the violations into `rep`.
-fn check_segments_against_each_other(segs: &[CrackSegment], tol: &Tolerances, rep: &mut Report) {
+/// within `tip_clearance` of it, so that a fold back is found; so are a mouth segment and
+/// the two segments of the crack it ends on at a T junction (`joints`, see [`junctions`]).
+/// Reads `segs`, `joints` and `tol`; writes the violations into `rep`.
+fn check_segments_against_each_other(
+    segs: &[CrackSegment],
+    joints: &[(usize, usize, Point, usize, usize)],
+    tol: &Tolerances,
+    rep: &mut Report,
+) {
+    // the point where a mouth segment meets a segment of the crack it ends on
+    let joint = |(c1, s1): (usize, usize), (c2, s2): (usize, usize)| {
+        joints.iter().find_map(|&(c, s, x, j, v)| {
+            let at_v = |cc: usize, ss: usize| cc == j && (ss + 1 == v || ss == v);
+            ((c1 == c && s1 == s && at_v(c2, s2)) || (c2 == c && s2 == s && at_v(c1, s1)))
+                .then_some(x)
+        })
+    };
+    let r = tol.tip_clearance;
     for (k, &(c1, s1, a, b)) in segs.iter().enumerate() {
         for &(c2, s2, p, q) in &segs[k + 1..] {
             let adjacent = c1 == c2 && s2 == s1 + 1;
+            let far_end =
+                |x: Point, u: Point, w: Point| if dist(u, x) < dist(w, x) { w } else { u };
             let gap = if adjacent {
                 // shared vertex b == p
-                let r = tol.tip_clearance;
                 trimmed_gap(b, a, r, p, q).min(trimmed_gap(p, q, r, a, b))
+            } else if let Some(x) = joint((c1, s1), (c2, s2)) {
+                // a T junction at x: both segments end there
+                trimmed_gap(x, far_end(x, a, b), r, p, q).min(trimmed_gap(
+                    x,
+                    far_end(x, p, q),
+                    r,
+                    a,
+                    b,
+                ))
             } else {
                 segment_distance(a, b, p, q)
             };

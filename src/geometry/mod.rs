@@ -30,7 +30,7 @@ pub use primitives::{
     point_in_polygon, point_segment_distance, project_on_segment, segment_distance,
     segments_intersect, smaller_side, sub, triangle_centroid,
 };
-pub use topology::{end_touch, mouths, pieces, Touch};
+pub use topology::{end_touch, junction, mouths, pieces, Touch};
 
 /// Scenes and helpers shared by the unit tests of the geometry modules.
 #[cfg(test)]

@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 
 use super::boundary::{locate_mouth, MouthSpot};
 use super::primitives::point_segment_distance;
-use crate::case::{CrackEnd, Geometry, Point};
+use crate::case::{Crack, CrackEnd, Geometry, Point};
 
 /// What a crack mouth lies on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -88,6 +88,27 @@ pub fn end_touch(g: &Geometry, c: usize, end: usize) -> (Touch, f64) {
     best
 }
 
+/// The interior vertex of another crack that the mouth at end `end` (0 start, 1 end) of
+/// crack `c` coincides with, within `tol` \[m\]: (that crack, the vertex's index in its
+/// points). A crack that ended on another (merging, issue 15 item 4) has its mouth there,
+/// and the other crack has a vertex at that point, so that the two meet at a T junction
+/// that the `.geo` writer makes one gmsh Point. `None` for an end that is not on another
+/// crack's interior vertex (the end of the other crack does not count). Reads the points
+/// of `cracks`.
+pub fn junction(cracks: &[Crack], c: usize, end: usize, tol: f64) -> Option<(usize, usize)> {
+    let p = &cracks.get(c)?.points;
+    let q = if end == 0 { *p.first()? } else { *p.last()? };
+    cracks.iter().enumerate().find_map(|(j, other)| {
+        let m = other.points.len();
+        if j == c || m < 3 {
+            return None;
+        }
+        (1..m - 1)
+            .find(|&v| crate::case::dist(other.points[v], q) <= tol)
+            .map(|v| (j, v))
+    })
+}
+
 /// Every mouth of `g`: (crack, end, what it lies on), crack by crack, start before end.
 pub fn mouths(g: &Geometry) -> Vec<(usize, usize, Touch)> {
     let mut out = Vec::new();
@@ -137,7 +158,7 @@ fn find(p: &mut [usize], mut i: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::{Crack, Hole};
+    use crate::case::Hole;
 
     fn crack(points: &[Point], start: CrackEnd, end: CrackEnd) -> Crack {
         Crack {
@@ -215,6 +236,13 @@ mod tests {
         let bottom = crack(&[[2.0, 0.0], [2.0, 1.0]], Mouth, Tip);
         let from_left = crack(&[[0.0, 0.5], [2.0, 0.5]], Mouth, Mouth);
         assert_eq!(pieces(&g(vec![bottom, from_left])), 2);
+        // the junction of a mouth on another crack is found only at an interior vertex
+        let bent = crack(&[[1.0, 1.0], [2.0, 1.0], [3.0, 1.0]], Tip, Tip);
+        let cracks = vec![bent, onto.clone()];
+        assert_eq!(junction(&cracks, 1, 1, 1e-9), Some((0, 1)));
+        assert_eq!(junction(&cracks, 1, 0, 1e-9), None);
+        let straight = crack(&[[1.0, 1.0], [3.0, 1.0]], Tip, Tip);
+        assert_eq!(junction(&[straight, onto], 1, 1, 1e-9), None);
         // two cracks straight across: three pieces
         let across2 = crack(&[[3.0, 0.0], [3.0, 2.0]], Mouth, Mouth);
         assert_eq!(pieces(&g(vec![across, across2])), 3);

@@ -230,3 +230,42 @@ fn loop_points_too_close_but_not_merged() {
     b.insert("p".to_string(), BoundaryPiece::Point([0.5, 0.0]));
     validate_parts(&SQUARE, &[], &[c], &b, 0.01).unwrap();
 }
+
+#[test]
+fn t_junction_passes_only_at_an_interior_point_of_the_other_crack() {
+    // crack 1 from the bottom edge ends on crack 0 at its interior point (0.5, 0.5)
+    let across = crack(
+        &[[0.2, 0.5], [0.5, 0.5], [0.8, 0.5]],
+        CrackEnd::Tip,
+        CrackEnd::Tip,
+    );
+    let onto = crack(&[[0.5, 0.0], [0.5, 0.5]], CrackEnd::Mouth, CrackEnd::Mouth);
+    check(&[across.clone(), onto.clone()], &[]).unwrap();
+    // a shallow T, 20 deg between the cracks, from an interior tip: passes too
+    let a = 20f64.to_radians();
+    let shallow = crack(
+        &[[0.5 - 0.3 * a.cos(), 0.5 - 0.3 * a.sin()], [0.5, 0.5]],
+        CrackEnd::Tip,
+        CrackEnd::Mouth,
+    );
+    check(&[across.clone(), shallow], &[]).unwrap();
+    // a crack that runs on through the point is not a T junction
+    let through = crack(
+        &[[0.5, 0.0], [0.5, 0.5], [0.5, 0.7]],
+        CrackEnd::Mouth,
+        CrackEnd::Tip,
+    );
+    let m = msg(check(&[across.clone(), through], &[]));
+    assert!(m.contains("crosses or touches crack 0"), "{m}");
+    // on crack 0 but not at one of its points: refused, naming the segment
+    let straight = crack(&[[0.2, 0.5], [0.8, 0.5]], CrackEnd::Tip, CrackEnd::Tip);
+    let m = msg(check(&[straight, onto], &[]));
+    assert!(
+        m.contains("crack 1 end is a mouth at (0.5, 0.5) on crack 0 segment 0"),
+        "{m}"
+    );
+    // nowhere near a crack or the boundary: the old message, naming the crack option
+    let short = crack(&[[0.5, 0.0], [0.5, 0.3]], CrackEnd::Mouth, CrackEnd::Mouth);
+    let m = msg(check(&[across, short], &[]));
+    assert!(m.contains("interior point of another crack"), "{m}");
+}

@@ -10,7 +10,8 @@
 //!   by gmsh); holes are polygon loops or circles made of arcs (< 180 deg each, split at
 //!   mouths); one `Plane Surface` with the holes;
 //! - every crack segment is one straight `Line`, embedded with `Line{..} In Surface{1}`; a
-//!   mouth is the loop vertex itself;
+//!   mouth is the loop vertex itself, and a mouth on another crack (a T junction, after
+//!   merging) is that crack's Point there, so the lines of both share it;
 //! - sizes come only from fields: a Distance field on the tips and a Threshold
 //!   (size_tip -> size_far between DistMin = [`tip_plateau`] and tip_radius:
 //!   a plateau of h_tip around the tip that holds the direction criterion's sampling rings. Measured edges at the tip (all edges of the tip's
@@ -106,7 +107,7 @@ pub fn write_geo(case: &Case, geometry: &Geometry, msh_name: &str) -> Result<Str
     let g = geometry;
     let tol = Tolerances::for_body(&g.outer, case.mesh.size_tip).on_boundary;
     let mut shapes = Shapes::default();
-    let mouth_at = mouth_spots(g);
+    let mouth_at = mouth_spots(g, tol);
     let outer = outer_loop(&mut shapes, case, g, tol);
     let holes = hole_loops(&mut shapes, g, &mouth_at, tol);
     // a mouth lies on the outer polygon or on one hole, never on both
@@ -116,7 +117,7 @@ pub fn write_geo(case: &Case, geometry: &Geometry, msh_name: &str) -> Result<Str
         .chain(&holes.mouth_tags)
         .copied()
         .collect();
-    let cracks = crack_lines(&mut shapes, g, &mouth_tag)?;
+    let cracks = crack_lines(&mut shapes, g, &mouth_tag, tol)?;
     let groups = physical_groups(case, g, &texts.names, &outer, &holes, &cracks, tol);
     let mut sizes = size_fields(case, g, &cracks);
     sizes.surface = surface_field(case, g, &holes.curves);
@@ -189,17 +190,19 @@ fn checked_texts<'c>(case: &'c Case, msh_name: &str) -> Result<Texts<'c>> {
 }
 
 /// Where each crack mouth lies: per crack, the boundary spot of its start and of its end if
-/// that end is a mouth. Reads the cracks and the boundary of `g`.
-fn mouth_spots(g: &Geometry) -> Vec<[Option<MouthSpot>; 2]> {
-    g.cracks
-        .iter()
-        .map(|cr| {
-            let spot = |e: CrackEnd, p: Point| {
-                (e == CrackEnd::Mouth).then(|| locate_mouth(&g.outer, &g.holes, p).0)
+/// that end is a mouth on the boundary (`None` for a mouth on another crack: a T junction,
+/// [`geometry::junction`] within `tol` \[m\]). Reads the cracks and the boundary of `g`.
+fn mouth_spots(g: &Geometry, tol: f64) -> Vec<[Option<MouthSpot>; 2]> {
+    (0..g.cracks.len())
+        .map(|c| {
+            let cr = &g.cracks[c];
+            let spot = |k: usize, e: CrackEnd, p: Point| {
+                let on_crack = geometry::junction(&g.cracks, c, k, tol).is_some();
+                (e == CrackEnd::Mouth && !on_crack).then(|| locate_mouth(&g.outer, &g.holes, p).0)
             };
             [
-                spot(cr.start, cr.points[0]),
-                spot(cr.end, cr.points[cr.points.len() - 1]),
+                spot(0, cr.start, cr.points[0]),
+                spot(1, cr.end, cr.points[cr.points.len() - 1]),
             ]
         })
         .collect()
@@ -552,19 +555,23 @@ struct CrackLines {
     end_tags: Vec<[usize; 2]>,
 }
 
-/// The crack points (a mouth is the loop vertex made for it, found in `mouth_tag`) and one
-/// Line per segment. Reads the cracks; writes their points and lines into `shapes`. An
-/// error if a mouth has no vertex.
+/// The crack points (a mouth is the loop vertex made for it, found in `mouth_tag`; a mouth
+/// on another crack is that crack's point there, [`geometry::junction`] within `tol` \[m\],
+/// so that the two cracks share one gmsh Point: a T junction) and one Line per segment.
+/// Reads the cracks; writes their points and lines into `shapes`. An error if a mouth has
+/// no vertex.
 fn crack_lines(
     shapes: &mut Shapes,
     g: &Geometry,
     mouth_tag: &BTreeMap<(usize, usize), usize>,
+    tol: f64,
 ) -> Result<CrackLines> {
-    let mut lines_of: Vec<Vec<usize>> = Vec::new();
-    let mut end_tags: Vec<[usize; 2]> = Vec::new();
+    // every point but the mouths on other cracks first, then those (the other crack's tag)
+    let mut tags: Vec<Vec<Option<usize>>> = Vec::with_capacity(g.cracks.len());
+    let mut junctions: Vec<(usize, usize, usize, usize)> = Vec::new(); // (c, j, crack, vertex)
     for (c, cr) in g.cracks.iter().enumerate() {
         let m = cr.points.len();
-        let mut tags = Vec::with_capacity(m);
+        let mut row = Vec::with_capacity(m);
         for (j, p) in cr.points.iter().enumerate() {
             let end = if j == 0 {
                 Some((0, cr.start))
@@ -575,14 +582,21 @@ fn crack_lines(
             };
             let tag = match end {
                 Some((k, CrackEnd::Mouth)) => match mouth_tag.get(&(c, k)) {
-                    Some(t) => *t,
-                    None => {
-                        return Err(Error::Geometry(format!(
-                            "crack {c} {} is a mouth at {} but no boundary vertex was made for it",
-                            ENDS[k].0,
-                            geometry::fmt_pt(*p)
-                        )))
-                    }
+                    Some(t) => Some(*t),
+                    None => match geometry::junction(&g.cracks, c, k, tol) {
+                        Some((other, v)) => {
+                            junctions.push((c, j, other, v));
+                            None
+                        }
+                        None => {
+                            return Err(Error::Geometry(format!(
+                                "crack {c} {} is a mouth at {} but no boundary vertex was made \
+                                 for it",
+                                ENDS[k].0,
+                                geometry::fmt_pt(*p)
+                            )))
+                        }
+                    },
                 },
                 Some((k, e)) => {
                     let kind = if e == CrackEnd::Tip {
@@ -590,23 +604,38 @@ fn crack_lines(
                     } else {
                         "arrested tip"
                     };
-                    shapes.point(*p, format!("crack {c} point {j}: {} ({kind})", ENDS[k].0))
+                    Some(shapes.point(*p, format!("crack {c} point {j}: {} ({kind})", ENDS[k].0)))
                 }
-                None => shapes.point(*p, format!("crack {c} point {j}")),
+                None => Some(shapes.point(*p, format!("crack {c} point {j}"))),
             };
-            tags.push(tag);
+            row.push(tag);
+        }
+        tags.push(row);
+    }
+    for (c, j, other, v) in junctions {
+        tags[c][j] = tags[other][v];
+    }
+    let mut lines_of: Vec<Vec<usize>> = Vec::new();
+    let mut end_tags: Vec<[usize; 2]> = Vec::new();
+    for (c, cr) in g.cracks.iter().enumerate() {
+        let m = cr.points.len();
+        let t: Vec<usize> = tags[c].iter().map(|t| t.unwrap_or(0)).collect();
+        if t.contains(&0) {
+            return Err(Error::Geometry(format!(
+                "crack {c} ends on a crack that itself ends there: not a T junction"
+            )));
         }
         let lines: Vec<usize> = (0..m - 1)
             .map(|s| {
                 let kind = if cr.cohesive[s] { "cohesive" } else { "free" };
                 shapes.curve(
-                    CurveDef::Line(tags[s], tags[s + 1]),
+                    CurveDef::Line(t[s], t[s + 1]),
                     format!("crack {c} segment {s} ({kind})"),
                 )
             })
             .collect();
         lines_of.push(lines);
-        end_tags.push([tags[0], tags[m - 1]]);
+        end_tags.push([t[0], t[m - 1]]);
     }
     Ok(CrackLines {
         lines: lines_of,

@@ -255,3 +255,41 @@ fn invalid_geometry_and_bad_save_name_are_refused() {
         Err(Error::Usage(_))
     ));
 }
+
+#[test]
+fn a_mouth_on_another_crack_is_that_cracks_point() {
+    // crack 1 from the bottom edge up onto crack 0's interior point (0.25, 0.525)
+    let mut c = small();
+    c.geometry.cracks[0].points = vec![[0.0, 0.5], [0.2, 0.5], [0.25, 0.525], [0.3, 0.55]];
+    c.geometry.cracks[0].cohesive = vec![false, true, true];
+    c.geometry.cracks.push(Crack {
+        points: vec![[0.25, 0.0], [0.25, 0.525]],
+        start: CrackEnd::Mouth,
+        end: CrackEnd::Mouth,
+        cohesive: vec![true],
+    });
+    let t = write_geo(&c, &c.geometry, "m.msh").unwrap();
+    let m = braces(line_with(&t, "Physical Point(\"mouth_1_end\""))[0];
+    assert_eq!(point(&t, m), [0.25, 0.525]);
+    // the Point is used by a Line of each crack, and written once
+    let lines_at = |group: &str| {
+        braces(line_with(&t, &format!("Physical Curve(\"{group}\"")))
+            .into_iter()
+            .filter(|l| braces(line_with(&t, &format!("Line({l}) ="))).contains(&m))
+            .count()
+    };
+    assert_eq!(lines_at("crack_0"), 2);
+    assert_eq!(lines_at("crack_1"), 1);
+    let at_j = t
+        .lines()
+        .filter(|l| l.starts_with("Point(") && l.contains("{0.25, 0.525, 0}"))
+        .count();
+    assert_eq!(at_j, 1, "{t}");
+    // the bottom edge got crack 1's start as a vertex; nothing went onto the loop for its end
+    let outer = braces(line_with(&t, "Curve Loop(1)"));
+    assert_eq!(
+        outer.len(),
+        9,
+        "4 corners, mouth 0, crack 1's start, load, 2 pad ends"
+    );
+}
