@@ -1,6 +1,7 @@
 //! The advance step: one new segment of length da per triggered tip.
 
 use super::history::{load_point, static_load_force};
+use super::merge::{self, CrackHit};
 use super::records::{CriterionAngles, IncrementRecord, TipEnd};
 use super::{Advanced, Event, Run};
 use crate::case::{dist, Case, CrackEnd, Geometry, Point};
@@ -46,6 +47,9 @@ impl Run<'_> {
                     return Ok(Advanced::WouldMerge(message));
                 }
             };
+            if let Some(hit) = step.on_crack {
+                hit.insert_into(&mut self.geometry.cracks);
+            }
             let crack = &mut self.geometry.cracks[tip.crack];
             if tip.at_end {
                 crack.points.push(step.point);
@@ -110,16 +114,20 @@ impl Run<'_> {
 pub struct TipStep {
     /// New end point of the crack \[m\].
     pub point: Point,
-    /// The segment ends on a free boundary or a hole (the end becomes a mouth; whether the
-    /// body is separated is [`geometry::pieces`]'s).
+    /// The segment ends on a free boundary, a hole or another crack (the end becomes a
+    /// mouth; whether the body is separated is [`geometry::pieces`]'s).
     pub cut: bool,
+    /// The segment ends on another crack (merging): where, to be put into that crack's
+    /// polyline ([`CrackHit::insert_into`]).
+    pub on_crack: Option<CrackHit>,
 }
 
 /// A new segment from the tip of `crack` (its last point if `at_end`, else its first) in the
 /// absolute direction `heading` \[rad\], of length da. If it would reach or pass the outer
-/// boundary or a hole, or end closer than [`CUT_MARGIN`] x size_tip to one, it ends on that
-/// boundary instead, and the end becomes a mouth. Meeting another crack (or this crack's own
-/// earlier segments) is an error: merging cracks is not supported.
+/// boundary, a hole or another crack, or end closer than [`CUT_MARGIN`] x size_tip to one,
+/// it ends on the nearest of them instead, and the end becomes a mouth (on another crack:
+/// [`super::merge`], a T junction). Meeting this crack's own earlier segments, or another
+/// crack near its end, is an error (the run stops there).
 pub fn advance_tip(
     case: &Case,
     g: &Geometry,
@@ -135,51 +143,96 @@ pub fn advance_tip(
     };
     let da = case.propagation.increment_length;
     let margin = CUT_MARGIN * case.mesh.size_tip;
+    let snap = 0.5 * case.mesh.size_tip;
     let dir = [heading.cos(), heading.sin()];
     let reach = [
         tip[0] + (da + margin) * dir[0],
         tip[1] + (da + margin) * dir[1],
     ];
-    if let Some(hit) = geometry::first_boundary_hit(&g.outer, &g.holes, tip, reach) {
-        return Ok(TipStep {
-            point: hit.point,
-            cut: true,
-        });
+    let on_boundary = |point| TipStep {
+        point,
+        cut: true,
+        on_crack: None,
+    };
+    let on_crack = |hit: CrackHit| TipStep {
+        point: hit.point,
+        cut: true,
+        on_crack: Some(hit),
+    };
+    let boundary = geometry::first_boundary_hit(&g.outer, &g.holes, tip, reach);
+    let other =
+        merge::first_crack_hit(&g.cracks, crack, tip, reach, snap, margin).map_err(|m| {
+            format!(
+                "the increment of crack {crack} from {}: {m}",
+                geometry::fmt_pt(tip)
+            )
+        })?;
+    match (boundary, other) {
+        (Some(b), Some((t, hit))) => {
+            return Ok(if t < b.t {
+                on_crack(hit)
+            } else {
+                on_boundary(b.point)
+            })
+        }
+        (Some(b), None) => return Ok(on_boundary(b.point)),
+        (None, Some((_, hit))) => return Ok(on_crack(hit)),
+        (None, None) => {}
     }
     let point = [tip[0] + da * dir[0], tip[1] + da * dir[1]];
-    for (j, other) in g.cracks.iter().enumerate() {
-        let nseg = other.points.len() - 1;
-        for s in 0..nseg {
-            if j == crack && ((at_end && s + 1 == nseg) || (!at_end && s == 0)) {
-                continue;
-            }
-            let (a, b) = (other.points[s], other.points[s + 1]);
-            // The segment before the tip's own shares a vertex with it, so the new segment
-            // is always just da from it: what must keep clear is the new end point.
-            let neighbour = j == crack && ((at_end && s + 2 == nseg) || (!at_end && s == 1));
-            let d = if neighbour {
-                geometry::point_segment_distance(point, a, b)
-            } else {
-                geometry::segment_distance(tip, point, a, b)
-            };
-            if d < margin {
-                return Err(format!(
-                    "the increment of crack {crack} from {} to {} would meet crack {j} segment {s}; merging cracks is not supported",
-                    geometry::fmt_pt(tip),
-                    geometry::fmt_pt(point)
-                ));
-            }
+    own_crack_clear(g, crack, at_end, tip, point, margin)?;
+    // Too close sideways to the boundary or another crack (running along it): end on its
+    // nearest point.
+    let (spot, d) = geometry::locate_mouth(&g.outer, &g.holes, point);
+    let near = merge::nearest_crack(&g.cracks, crack, tip, point, snap, margin)
+        .map_err(|m| format!("crack {crack}: {m}"))?;
+    match near {
+        Some((dc, hit)) if dc <= d => Ok(on_crack(hit)),
+        _ if d < margin => Ok(on_boundary(geometry::spot_point(&g.outer, &g.holes, spot))),
+        _ => Ok(TipStep {
+            point,
+            cut: false,
+            on_crack: None,
+        }),
+    }
+}
+
+/// The new segment tip -> `point` of `crack` keeps `margin` \[m\] clear of the crack's own
+/// earlier segments (an error otherwise: a crack does not merge into itself). Reads the
+/// crack's points.
+fn own_crack_clear(
+    g: &Geometry,
+    crack: usize,
+    at_end: bool,
+    tip: Point,
+    point: Point,
+    margin: f64,
+) -> std::result::Result<(), String> {
+    let own = &g.cracks[crack];
+    let nseg = own.points.len() - 1;
+    for s in 0..nseg {
+        if (at_end && s + 1 == nseg) || (!at_end && s == 0) {
+            continue;
+        }
+        let (a, b) = (own.points[s], own.points[s + 1]);
+        // The segment before the tip's own shares a vertex with it, so the new segment
+        // is always just da from it: what must keep clear is the new end point.
+        let neighbour = (at_end && s + 2 == nseg) || (!at_end && s == 1);
+        let d = if neighbour {
+            geometry::point_segment_distance(point, a, b)
+        } else {
+            geometry::segment_distance(tip, point, a, b)
+        };
+        if d < margin {
+            return Err(format!(
+                "the increment of crack {crack} from {} to {} would meet its own segment {s}; \
+                 a crack does not merge into itself",
+                geometry::fmt_pt(tip),
+                geometry::fmt_pt(point)
+            ));
         }
     }
-    // Too close to the boundary sideways (running along it): end on its nearest point.
-    let (spot, d) = geometry::locate_mouth(&g.outer, &g.holes, point);
-    if d < margin {
-        return Ok(TipStep {
-            point: geometry::spot_point(&g.outer, &g.holes, spot),
-            cut: true,
-        });
-    }
-    Ok(TipStep { point, cut: false })
+    Ok(())
 }
 
 /// An increment that would end closer than this many tip sizes to a free boundary ends on

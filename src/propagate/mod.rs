@@ -42,6 +42,7 @@ mod explicit;
 mod history;
 mod initiation;
 mod map;
+pub mod merge;
 pub mod records;
 mod static_cohesive;
 mod static_lefm;
@@ -147,7 +148,8 @@ enum Stop {
     /// Every crack end is a mouth or arrested, the body still in one piece: the mouths and
     /// what they lie on.
     NoTipLeft(String),
-    /// The next increment would meet a crack (merging is not supported).
+    /// The next increment would meet a crack where merging is not supported (its own
+    /// crack, or another crack near its end: [`merge`]).
     WouldMerge(String),
     /// A signal asked to stop ([`crate::interrupt`]).
     Interrupted,
