@@ -259,4 +259,50 @@ mod tests {
         let back = advance_tip(&case, &g, 0, true, (-100f64).to_radians());
         assert!(back.is_err(), "{back:?}");
     }
+
+    #[test]
+    fn an_increment_onto_another_crack_ends_on_it_and_the_nearer_of_boundary_and_crack_wins() {
+        use crate::case::{Crack, CrackEnd};
+        // square_case: crack 0 from (0.5, 0) up to (0.5, 0.2), size_tip 0.01 (margin 0.015)
+        let case = square_case(0.05);
+        let mut g = case.geometry.clone();
+        // crack 1 across, 0.03 above the tip: inside da + margin = 0.065
+        g.cracks.push(Crack {
+            points: vec![[0.3, 0.23], [0.7, 0.23]],
+            start: CrackEnd::Arrested,
+            end: CrackEnd::Arrested,
+            cohesive: vec![true],
+        });
+        let up = 90f64.to_radians();
+        let step = advance_tip(&case, &g, 0, true, up).expect("ends on crack 1");
+        assert!(step.cut);
+        let hit = step.on_crack.expect("on a crack");
+        assert_eq!(hit.crack, 1);
+        assert!(dist(step.point, [0.5, 0.23]) < 1e-15, "{:?}", step.point);
+        hit.insert_into(&mut g.cracks);
+        assert_eq!(
+            g.cracks[1].points,
+            vec![[0.3, 0.23], [0.5, 0.23], [0.7, 0.23]]
+        );
+        assert_eq!(g.cracks[1].cohesive, vec![true, true]);
+        // crack 1 farther than the reach: a plain increment
+        g.cracks[1].points = vec![[0.3, 0.3], [0.7, 0.3]];
+        g.cracks[1].cohesive = vec![true];
+        let step = advance_tip(&case, &g, 0, true, up).expect("free");
+        assert!(!step.cut && step.on_crack.is_none());
+        // passing 0.005 from crack 1's first point: refused (no junction at a crack's end)
+        g.cracks[1].points = vec![[0.505, 0.23], [0.7, 0.23]];
+        let e = advance_tip(&case, &g, 0, true, up).unwrap_err();
+        assert!(e.contains("crack's end"), "{e}");
+        // near the top edge: the crack 0.01 ahead wins over the edge 0.05 ahead
+        g.cracks[0].points[1] = [0.5, 0.95];
+        g.cracks[1].points = vec![[0.3, 0.96], [0.7, 0.96]];
+        let step = advance_tip(&case, &g, 0, true, up).expect("ends on crack 1");
+        assert_eq!(step.on_crack.map(|h| h.crack), Some(1));
+        assert!(dist(step.point, [0.5, 0.96]) < 1e-15);
+        // and without it, on the edge
+        g.cracks.pop();
+        let step = advance_tip(&case, &g, 0, true, up).expect("ends on the edge");
+        assert!(step.cut && step.on_crack.is_none() && dist(step.point, [0.5, 1.0]) < 1e-15);
+    }
 }
