@@ -69,6 +69,7 @@ mod sweep_studies_beam;
 mod sweep_studies_gelatin;
 mod topology_arcs;
 mod topology_crack_into_hole;
+mod topology_crack_merging;
 mod topology_two_tips;
 
 /// Every `tests/*.rs` is a module of this suite or a binary of its own in `Cargo.toml`

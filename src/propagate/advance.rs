@@ -1,6 +1,7 @@
 //! The advance step: one new segment of length da per triggered tip.
 
 use super::history::{load_point, static_load_force};
+use super::merge::{self, CrackHit};
 use super::records::{CriterionAngles, IncrementRecord, TipEnd};
 use super::{Advanced, Event, Run};
 use crate::case::{dist, Case, CrackEnd, Geometry, Point};
@@ -46,6 +47,9 @@ impl Run<'_> {
                     return Ok(Advanced::WouldMerge(message));
                 }
             };
+            if let Some(hit) = step.on_crack {
+                hit.insert_into(&mut self.geometry.cracks);
+            }
             let crack = &mut self.geometry.cracks[tip.crack];
             if tip.at_end {
                 crack.points.push(step.point);
@@ -110,16 +114,20 @@ impl Run<'_> {
 pub struct TipStep {
     /// New end point of the crack \[m\].
     pub point: Point,
-    /// The segment ends on a free boundary or a hole (the end becomes a mouth; whether the
-    /// body is separated is [`geometry::pieces`]'s).
+    /// The segment ends on a free boundary, a hole or another crack (the end becomes a
+    /// mouth; whether the body is separated is [`geometry::pieces`]'s).
     pub cut: bool,
+    /// The segment ends on another crack (merging): where, to be put into that crack's
+    /// polyline ([`CrackHit::insert_into`]).
+    pub on_crack: Option<CrackHit>,
 }
 
 /// A new segment from the tip of `crack` (its last point if `at_end`, else its first) in the
 /// absolute direction `heading` \[rad\], of length da. If it would reach or pass the outer
-/// boundary or a hole, or end closer than [`CUT_MARGIN`] x size_tip to one, it ends on that
-/// boundary instead, and the end becomes a mouth. Meeting another crack (or this crack's own
-/// earlier segments) is an error: merging cracks is not supported.
+/// boundary, a hole or another crack, or end closer than [`CUT_MARGIN`] x size_tip to one,
+/// it ends on the nearest of them instead, and the end becomes a mouth (on another crack:
+/// [`super::merge`], a T junction). Meeting this crack's own earlier segments, or another
+/// crack near its end, is an error (the run stops there).
 pub fn advance_tip(
     case: &Case,
     g: &Geometry,
@@ -135,51 +143,98 @@ pub fn advance_tip(
     };
     let da = case.propagation.increment_length;
     let margin = CUT_MARGIN * case.mesh.size_tip;
+    let snap = 0.5 * case.mesh.size_tip;
     let dir = [heading.cos(), heading.sin()];
     let reach = [
         tip[0] + (da + margin) * dir[0],
         tip[1] + (da + margin) * dir[1],
     ];
-    if let Some(hit) = geometry::first_boundary_hit(&g.outer, &g.arcs, &g.holes, tip, reach) {
-        return Ok(TipStep {
-            point: hit.point,
-            cut: true,
-        });
+    let on_boundary = |point| TipStep {
+        point,
+        cut: true,
+        on_crack: None,
+    };
+    let on_crack = |hit: CrackHit| TipStep {
+        point: hit.point,
+        cut: true,
+        on_crack: Some(hit),
+    };
+    let boundary = geometry::first_boundary_hit(&g.outer, &g.arcs, &g.holes, tip, reach);
+    let other =
+        merge::first_crack_hit(&g.cracks, crack, tip, reach, snap, margin).map_err(|m| {
+            format!(
+                "the increment of crack {crack} from {}: {m}",
+                geometry::fmt_pt(tip)
+            )
+        })?;
+    match (boundary, other) {
+        (Some(b), Some((t, hit))) => {
+            return Ok(if t < b.t {
+                on_crack(hit)
+            } else {
+                on_boundary(b.point)
+            })
+        }
+        (Some(b), None) => return Ok(on_boundary(b.point)),
+        (None, Some((_, hit))) => return Ok(on_crack(hit)),
+        (None, None) => {}
     }
     let point = [tip[0] + da * dir[0], tip[1] + da * dir[1]];
-    for (j, other) in g.cracks.iter().enumerate() {
-        let nseg = other.points.len() - 1;
-        for s in 0..nseg {
-            if j == crack && ((at_end && s + 1 == nseg) || (!at_end && s == 0)) {
-                continue;
-            }
-            let (a, b) = (other.points[s], other.points[s + 1]);
-            // The segment before the tip's own shares a vertex with it, so the new segment
-            // is always just da from it: what must keep clear is the new end point.
-            let neighbour = j == crack && ((at_end && s + 2 == nseg) || (!at_end && s == 1));
-            let d = if neighbour {
-                geometry::point_segment_distance(point, a, b)
-            } else {
-                geometry::segment_distance(tip, point, a, b)
-            };
-            if d < margin {
-                return Err(format!(
-                    "the increment of crack {crack} from {} to {} would meet crack {j} segment {s}; merging cracks is not supported",
-                    geometry::fmt_pt(tip),
-                    geometry::fmt_pt(point)
-                ));
-            }
+    own_crack_clear(g, crack, at_end, tip, point, margin)?;
+    // Too close sideways to the boundary or another crack (running along it): end on its
+    // nearest point.
+    let (spot, d) = geometry::locate_mouth(&g.outer, &g.arcs, &g.holes, point);
+    let near = merge::nearest_crack(&g.cracks, crack, tip, point, snap, margin)
+        .map_err(|m| format!("crack {crack}: {m}"))?;
+    match near {
+        Some((dc, hit)) if dc <= d => Ok(on_crack(hit)),
+        _ if d < margin => Ok(on_boundary(geometry::spot_point(
+            &g.outer, &g.arcs, &g.holes, spot,
+        ))),
+        _ => Ok(TipStep {
+            point,
+            cut: false,
+            on_crack: None,
+        }),
+    }
+}
+
+/// The new segment tip -> `point` of `crack` keeps `margin` \[m\] clear of the crack's own
+/// earlier segments (an error otherwise: a crack does not merge into itself). Reads the
+/// crack's points.
+fn own_crack_clear(
+    g: &Geometry,
+    crack: usize,
+    at_end: bool,
+    tip: Point,
+    point: Point,
+    margin: f64,
+) -> std::result::Result<(), String> {
+    let own = &g.cracks[crack];
+    let nseg = own.points.len() - 1;
+    for s in 0..nseg {
+        if (at_end && s + 1 == nseg) || (!at_end && s == 0) {
+            continue;
+        }
+        let (a, b) = (own.points[s], own.points[s + 1]);
+        // The segment before the tip's own shares a vertex with it, so the new segment
+        // is always just da from it: what must keep clear is the new end point.
+        let neighbour = (at_end && s + 2 == nseg) || (!at_end && s == 1);
+        let d = if neighbour {
+            geometry::point_segment_distance(point, a, b)
+        } else {
+            geometry::segment_distance(tip, point, a, b)
+        };
+        if d < margin {
+            return Err(format!(
+                "the increment of crack {crack} from {} to {} would meet its own segment {s}; \
+                 a crack does not merge into itself",
+                geometry::fmt_pt(tip),
+                geometry::fmt_pt(point)
+            ));
         }
     }
-    // Too close to the boundary sideways (running along it): end on its nearest point.
-    let (spot, d) = geometry::locate_mouth(&g.outer, &g.arcs, &g.holes, point);
-    if d < margin {
-        return Ok(TipStep {
-            point: geometry::spot_point(&g.outer, &g.arcs, &g.holes, spot),
-            cut: true,
-        });
-    }
-    Ok(TipStep { point, cut: false })
+    Ok(())
 }
 
 /// An increment that would end closer than this many tip sizes to a free boundary ends on
@@ -205,5 +260,51 @@ mod tests {
         // Turning back onto the notch is still refused.
         let back = advance_tip(&case, &g, 0, true, (-100f64).to_radians());
         assert!(back.is_err(), "{back:?}");
+    }
+
+    #[test]
+    fn an_increment_onto_another_crack_ends_on_it_and_the_nearer_of_boundary_and_crack_wins() {
+        use crate::case::{Crack, CrackEnd};
+        // square_case: crack 0 from (0.5, 0) up to (0.5, 0.2), size_tip 0.01 (margin 0.015)
+        let case = square_case(0.05);
+        let mut g = case.geometry.clone();
+        // crack 1 across, 0.03 above the tip: inside da + margin = 0.065
+        g.cracks.push(Crack {
+            points: vec![[0.3, 0.23], [0.7, 0.23]],
+            start: CrackEnd::Arrested,
+            end: CrackEnd::Arrested,
+            cohesive: vec![true],
+        });
+        let up = 90f64.to_radians();
+        let step = advance_tip(&case, &g, 0, true, up).expect("ends on crack 1");
+        assert!(step.cut);
+        let hit = step.on_crack.expect("on a crack");
+        assert_eq!(hit.crack, 1);
+        assert!(dist(step.point, [0.5, 0.23]) < 1e-15, "{:?}", step.point);
+        hit.insert_into(&mut g.cracks);
+        assert_eq!(
+            g.cracks[1].points,
+            vec![[0.3, 0.23], [0.5, 0.23], [0.7, 0.23]]
+        );
+        assert_eq!(g.cracks[1].cohesive, vec![true, true]);
+        // crack 1 farther than the reach: a plain increment
+        g.cracks[1].points = vec![[0.3, 0.3], [0.7, 0.3]];
+        g.cracks[1].cohesive = vec![true];
+        let step = advance_tip(&case, &g, 0, true, up).expect("free");
+        assert!(!step.cut && step.on_crack.is_none());
+        // passing 0.005 from crack 1's first point: refused (no junction at a crack's end)
+        g.cracks[1].points = vec![[0.505, 0.23], [0.7, 0.23]];
+        let e = advance_tip(&case, &g, 0, true, up).unwrap_err();
+        assert!(e.contains("crack's end"), "{e}");
+        // near the top edge: the crack 0.01 ahead wins over the edge 0.05 ahead
+        g.cracks[0].points[1] = [0.5, 0.95];
+        g.cracks[1].points = vec![[0.3, 0.96], [0.7, 0.96]];
+        let step = advance_tip(&case, &g, 0, true, up).expect("ends on crack 1");
+        assert_eq!(step.on_crack.map(|h| h.crack), Some(1));
+        assert!(dist(step.point, [0.5, 0.96]) < 1e-15);
+        // and without it, on the edge
+        g.cracks.pop();
+        let step = advance_tip(&case, &g, 0, true, up).expect("ends on the edge");
+        assert!(step.cut && step.on_crack.is_none() && dist(step.point, [0.5, 1.0]) < 1e-15);
     }
 }
