@@ -139,6 +139,7 @@ fn every_case_folder_is_tested_here() {
         names,
         // plate_hole_edge_crack: tests/topology_crack_into_hole.rs
         [
+            "beam_hole_crack", // tests/topology_beam_hole.rs
             "beam_mixed_mode",
             "gelatin_tension",
             "kirsch_plate_hole",    // tests/kirsch_plate_hole.rs

@@ -68,6 +68,7 @@ mod statics_neo_hookean_stretch;
 mod sweep_studies_beam;
 mod sweep_studies_gelatin;
 mod topology_arcs;
+mod topology_beam_hole;
 mod topology_crack_into_hole;
 mod topology_crack_merging;
 mod topology_two_tips;
