@@ -81,6 +81,10 @@ pub struct Projection {
     pub normal: Point,
     /// |c - x_l| \[m\]: the penetration of an inside point.
     pub distance: f64,
+    /// Distance to the nearest edge of all (facing or not) \[m\]; less than half of
+    /// `distance` for an inside node: it came in through an edge its surface does not
+    /// face ([`ToolGeometry::project_node`]).
+    pub nearest: f64,
 }
 
 impl ToolGeometry {
@@ -191,6 +195,7 @@ impl ToolGeometry {
                 point: [c[0] + r * n[0], c[1] + r * n[1]],
                 normal: n,
                 distance: (r - l).abs(),
+                nearest: (r - l).abs(),
             };
         }
         let n = self.verts.len();
@@ -225,6 +230,7 @@ impl ToolGeometry {
         // bevel (the face its surface faces) passes under it; classed outside it got no force
         // until it moved in by a hair, and then the bevel's whole depth at once (docs/tools.md).
         inside |= best <= self.on_tol2;
+        let nearest = best.sqrt();
         if best_f.is_finite() {
             best = best_f;
             best_pt = best_f_pt;
@@ -245,7 +251,58 @@ impl ToolGeometry {
             point: best_pt,
             normal,
             distance: dist,
+            nearest,
         }
+    }
+
+    /// The projection that pushes a body node out of the tool: the facing rule
+    /// ([`ToolGeometry::project_facing`]) with the depth counted from where the node came
+    /// in. A node that enters (`state.engaged` false) through an edge its surface faces,
+    /// or about as near one as any edge (nearest edge of all g_a >= g_f / 2, g_f the
+    /// facing edges' depth), has g = g_f; one that comes in from behind (g_a < g_f / 2,
+    /// through an edge its surface does not face) keeps the offset g_0 = g_f - g_a of its
+    /// entry while it stays in: g = max(g_f - g_0, 0), so its depth starts at g_a, which
+    /// is zero on the outline, and grows as it goes further in along the facing edge's
+    /// normal; the potential 1/2 k_n A g^2 is continuous and the force its gradient (g_0
+    /// fixed). The facing rule alone measured g_f at once at an edge the surface does not
+    /// face, so there the stored energy jumped from zero. At a pre-cut's mouth under a
+    /// bevel needle whose
+    /// straight face runs down the cut, the mouth node of the body under the bevel lies on
+    /// the straight face (its surface, the crack face, faces the same way as that face):
+    ///
+    /// ```text
+    ///     H                     bevel face (faces the node's surface), straight face at x = 0
+    ///        \   tool
+    ///           \    |  o      the mouth node o, a hair inside the straight face and h
+    ///              \ |         above the point P: facing rule g = h cos(alpha - 90 deg)...,
+    ///                 P         the nearest edge g = the hair (the edge it came through)
+    ///    body top  ---+--- body top, the crack faces below x = 0
+    /// ```
+    /// (facing rule: g = h sin(alpha), alpha the bevel angle; nearest edge: g = the hair).
+    ///
+    /// With the 75 deg bevel the needle case's mouth node got g = 25 nm at once when it
+    /// moved 7 pm across the straight face, 3.2e-13 J from nothing, which the penalty
+    /// turned into kinetic energy (`docs/tools.md`, Limits). Pushing such a node out of
+    /// the nearest edge instead (tried) keeps the energy but lets the crack face of the
+    /// body under the bevel slip round the point to the straight face's side, and the
+    /// needle case then inverted an element before any tear. "Less than half" keeps
+    /// g = g_f where both are about as far (a crack face on a wedge's axis, which the
+    /// facing rule pushes to its own side): the depth at entry is then at most 2 g_a.
+    #[inline]
+    pub fn project_node(&self, x: Point, n_s: Point, state: &mut NodeContact) -> Projection {
+        let mut p = self.project_facing(x, n_s);
+        if !p.inside {
+            return p;
+        }
+        if !state.engaged {
+            state.gap0 = if p.nearest < 0.5 * p.distance {
+                p.distance - p.nearest
+            } else {
+                0.0
+            };
+        }
+        p.distance = (p.distance - state.gap0).max(0.0);
+        p
     }
 
     /// Outward normal of the edge nearest to `x` (for a point exactly on the outline).
@@ -290,6 +347,9 @@ pub struct NodeContact {
     pub engaged: bool,
     /// Anchor in the tool frame (module doc) \[m\].
     pub anchor: Point,
+    /// The depth g_0 not counted, fixed when the node came in from behind
+    /// ([`ToolGeometry::project_node`]) \[m\].
+    pub gap0: f64,
 }
 
 /// What one node's contact gives.
@@ -364,7 +424,11 @@ mod tests {
     use crate::case::ToolShapeFile;
 
     fn square_tool() -> ToolGeometry {
-        let t = Tool {
+        ToolGeometry::new(&square_tool_case())
+    }
+
+    fn square_tool_case() -> Tool {
+        Tool {
             name: "t".into(),
             shape: ToolShape::Polygon {
                 points: vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]],
@@ -388,8 +452,7 @@ mod tests {
                 points: vec![],
                 axis: None,
             },
-        };
-        ToolGeometry::new(&t)
+        }
     }
 
     #[test]
@@ -416,6 +479,65 @@ mod tests {
         assert_eq!(g.convex_vertices().count(), 4);
     }
 
+    /// A bevel needle (d = 1, bevel 75 deg, facing -x) with its point P at the origin and
+    /// its straight face on x = 0, like the needle case's on its pre-cut (sketch at
+    /// [`ToolGeometry::project_node`]).
+    fn needle_75() -> ToolGeometry {
+        let heel = 1.0 / 75f64.to_radians().tan();
+        let mut t = square_tool_case();
+        t.shape = ToolShape::Polygon {
+            points: vec![[0.0, 0.0], [0.0, 10.0], [-1.0, 10.0], [-1.0, heel]],
+        };
+        ToolGeometry::new(&t)
+    }
+
+    #[test]
+    fn a_mouth_node_crossing_the_straight_face_of_a_needle_gets_no_jump_in_penetration() {
+        let g = needle_75();
+        let law = ContactLaw {
+            k_normal: 1e3,
+            k_tangent: 1e3,
+            mu: 0.0,
+        };
+        let (eps, h) = (1e-5, 0.01);
+        let cos15 = 15f64.to_radians().cos();
+        // the mouth node of the body under the bevel (surface facing +x and +y), a hair
+        // inside the straight face, h above the point: the facing rule alone measures the
+        // bevel's depth h cos(15 deg) - eps sin(15 deg), a thousand times the hair
+        let under = [-eps, h];
+        let n_under = [1.0, 1.0];
+        let old = g.project_facing(under, n_under);
+        assert!(old.inside && (old.nearest - eps).abs() < 1e-12, "{old:?}");
+        assert!((old.distance - h * cos15).abs() < 2.0 * eps, "{old:?}");
+        // entering there, its depth is the hair: the stored energy is continuous with the
+        // zero outside (1/2 k g^2 of the hair), pushed along the bevel's normal
+        let mut st = NodeContact::default();
+        let p = g.project_node(under, n_under, &mut st);
+        let f = node_contact(&law, 1.0, &p, &mut st);
+        assert!((p.distance - eps).abs() < 1e-12, "{p:?}");
+        assert!(p.normal[1] < -0.9, "{p:?}");
+        assert!(
+            (f.stored - 0.5 * 1e3 * eps * eps).abs() < 1e-15,
+            "{}",
+            f.stored
+        );
+        // the needle 1 further down: the depth grows by 1 cos(15 deg), the bevel's advance
+        // along its normal
+        let q = g.project_node([-eps, h + 1e-3], n_under, &mut st);
+        assert!((q.distance - eps - 1e-3 * cos15).abs() < 1e-12, "{q:?}");
+        // the coincident node of the other body faces the straight face: the same hair
+        let mut st2 = NodeContact::default();
+        let r = g.project_node(under, [-1.0, 1.0], &mut st2);
+        assert!(
+            (r.distance - eps).abs() < 1e-12 && r.normal[0] > 0.99,
+            "{r:?}"
+        );
+        // a top-surface node the bevel comes down on has the bevel's whole depth
+        let mut st3 = NodeContact::default();
+        let top = g.project_node([-0.5, 0.5 * 0.2679 + 1e-5], [0.0, 1.0], &mut st3);
+        assert!(st3.gap0 == 0.0 && top.normal[1] < -0.9, "{top:?}");
+    }
+
     #[test]
     fn friction_sticks_below_mu_fn_and_slides_at_it_dissipating_force_times_slip() {
         let law = ContactLaw {
@@ -430,6 +552,7 @@ mod tests {
             point: [x, 0.0],
             normal: [0.0, -1.0],
             distance: 0.01,
+            nearest: 0.01,
         };
         let f0 = node_contact(&law, 1.0, &at(0.3), &mut st);
         assert!(st.engaged && f0.tangential == 0.0);

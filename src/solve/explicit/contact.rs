@@ -264,7 +264,9 @@ pub(crate) fn entry_force(
     let xl = [p[0] - off[0], p[1] - off[1]];
     let mut f = [0.0; 2];
     if tool.geo.in_bbox(xl) {
-        let pr = tool.geo.project_facing(xl, surface_normal(e, x, u, p));
+        let pr = tool
+            .geo
+            .project_node(xl, surface_normal(e, x, u, p), &mut e.state);
         let c = node_contact(&tool.law, e.area, &pr, &mut e.state);
         f = c.force;
         sums.stored += c.stored;
