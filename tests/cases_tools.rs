@@ -12,7 +12,8 @@
 //! energy balance W_tool = strain + kinetic + penalty (+ friction) within 2% (the solver's
 //! balance, `docs/tools.md`), and an insertion force that resists (positive) and grows
 //! with depth; for the needle (friction 0.2) also over the whole run, the remesh included,
-//! within 5% (4.2% measured; the 2% target holds before the remesh only), with a friction
+//! within 2%, the target (0.38% measured since a node entering the tool from behind
+//! counts its depth from its entry, `fem/contact.rs`; 4.2% before), with a friction
 //! dissipation that the balance carries. `summary.json`'s per-tool figures are checked
 //! against the run's own files: the peak insertion force is the largest
 //! `TOOL_axial_force_n` of `history.csv` (at its depth), and the tear's deflection (the
@@ -55,7 +56,7 @@ fn run_case(name: &str, tool: &str) -> Run {
             .arg("--out")
             .arg(&out),
     );
-    // The wedge's remesh after the first trigger breaks the energy balance (12.4%,
+    // The wedge's remesh after the first trigger breaks the energy balance (11.9%,
     // docs/tools.md, Limits: the mapped strain energy rises 8.6%), and the run's verdict
     // then fails it (exit 5, every file written); what this test checks for the wedge is
     // the insertion before that trigger.
@@ -178,7 +179,7 @@ fn needle_bevel_gelatin_inserts_and_tears_with_a_balanced_energy() {
     check_peak_force(&run, "needle");
     let whole = worst_balance(h);
     assert!(
-        whole < 0.05,
+        whole < 0.02,
         "needle: balance error {whole} over the whole run"
     );
     // friction on the faces dissipates, and the balance above carries it
