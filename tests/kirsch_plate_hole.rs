@@ -48,13 +48,30 @@ fn k_tn(d_over_w: f64) -> f64 {
 #[test]
 fn kirsch_plate_hole_initiates_at_three_times_the_remote_stress_and_runs_normal_to_the_load() {
     let case = Case::from_file(&case_dir(CASE).join("case.json")).expect("valid case");
+    initiates_at_the_hole_and_runs_normal_to_the_load(&case);
+}
+
+/// The same in the quasi-static mode with cohesive springs: before any crack the
+/// equilibrium is the linear elastic one, so the surface's sigma_1 / sigma_max reaches 1 at
+/// the same remote stress; the new cracks' cohesive segments then carry load as they open.
+#[test]
+fn kirsch_plate_hole_initiates_the_same_with_cohesive_springs() {
+    let mut case = Case::from_file(&case_dir(CASE).join("case.json")).expect("valid case");
+    case.solver.method = tearpath::case::Method::QuasiStaticCohesive;
+    initiates_at_the_hole_and_runs_normal_to_the_load(&case);
+}
+
+/// Runs `case` (the Kirsch plate in one of the static modes) and checks the reference of
+/// the module doc: two cracks from the hole's top and bottom at sigma_max / K_tg within 5%,
+/// both running normal to the load.
+fn initiates_at_the_hole_and_runs_normal_to_the_load(case: &Case) {
     assert!(
         case.geometry.cracks.is_empty(),
         "the plate has no initial crack"
     );
     let out = tempfile::tempdir().unwrap();
     let dir = out.path().join("run");
-    let s = run(&case, &dir, &RunOptions::default()).expect("the case runs to its end");
+    let s = run(case, &dir, &RunOptions::default()).expect("the case runs to its end");
     assert_eq!(s.status, RunStatus::Finished, "{}", s.reason);
 
     // two cracks, started together, from the hole's top and bottom

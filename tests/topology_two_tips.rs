@@ -104,3 +104,77 @@ fn trigger_tie_out_of_range_is_refused_with_its_field() {
         "{e}"
     );
 }
+
+/// Issue 15, item 3, "cracks from two notches": a plate with an edge notch on each side,
+/// 2 mm apart in height, in tension along y (the same plate, material and mesh as above).
+///
+/// ```text
+///   (0,40) +-----------------+ (40,40) mm   top: u_y = v t (ramp)
+///          |             ====| (40, 21) -> (37, 21) mm
+///          |====             | (0, 19) -> (3, 19) mm
+///   (0,0)  +-----------------+ (40,0)       bottom: u_y = 0; corner (0,0): u_x = 0
+/// ```
+///
+/// Reference: symmetry and mode I. The scene is point-symmetric about (20, 20) mm, so the
+/// two paths are: point i of crack 0 plus point i of crack 1 is twice the centre (within
+/// 1% of a crack's length), and, with the tie, both tips advance in every iteration. Each
+/// runs normal to the load, along x (within 5 deg). Measured: both tips in each of the 8
+/// iterations, asymmetry 0.034 mm (0.44% of the 7.8 mm cracks), 0.9 s.
+#[test]
+fn cracks_from_two_notches_grow_in_the_same_increments_and_point_symmetric() {
+    let text = r#"{
+  "name": "two_notches",
+  "geometry": {
+    "outer": [[0.0, 0.0], [0.04, 0.0], [0.04, 0.04], [0.0, 0.04]],
+    "cracks": [
+      {"points": [[0.0, 0.019], [0.003, 0.019]], "start": "mouth", "end": "tip"},
+      {"points": [[0.04, 0.021], [0.037, 0.021]], "start": "mouth", "end": "tip"}
+    ]
+  },
+  "boundaries": {"bottom": {"edge": 0}, "top": {"edge": 2}, "corner": {"point": [0.0, 0.0]}},
+  "thickness": 0.005,
+  "material": {"model": "linear_elastic", "young_modulus": 3.0e9, "poisson_ratio": 0.35, "density": 1190.0},
+  "cohesive": {"strength": 60.0e6, "fracture_energy": 400.0},
+  "loads": [
+    {"type": "fixed", "boundary": "bottom", "components": ["y"]},
+    {"type": "fixed", "boundary": "corner", "components": ["x"]},
+    {"type": "displacement", "boundary": "top", "component": "y", "velocity": 0.2, "ramp_time": 0.001}
+  ],
+  "mesh": {"size_tip": 0.00015, "size_crack": 0.0003, "size_far": 0.003, "tip_radius": 0.003, "crack_radius": 0.002},
+  "solver": {"method": "quasi_static", "end_time": 0.01},
+  "propagation": {"increment_length": 0.0006, "ring_radii": [0.0006], "trigger_radius": 0.00015, "max_increments": 16, "trigger_tie": 0.05}
+}"#;
+    let case = Case::from_json(text, Path::new("two_notches.json")).expect("valid case");
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("run");
+    let s = run(&case, &dir, &RunOptions::default()).expect("runs");
+    assert_eq!(s.status, RunStatus::Finished, "{}", s.reason);
+    let path: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("path.json")).unwrap()).unwrap();
+    let inc = path["increments"].as_array().unwrap();
+    assert_eq!(inc.len(), 16);
+    for pair in inc.chunks(2) {
+        assert_eq!(pair[0]["iteration"], pair[1]["iteration"], "{pair:?}");
+        assert_ne!(pair[0]["crack"], pair[1]["crack"], "{pair:?}");
+    }
+    let crack = |c: usize| -> Vec<[f64; 2]> {
+        serde_json::from_value(path["cracks"][c]["points"].clone()).unwrap()
+    };
+    let (a, b) = (crack(0), crack(1));
+    assert_eq!(a.len(), b.len());
+    let length: f64 = a
+        .windows(2)
+        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+        .sum();
+    for (p, q) in a.iter().zip(&b) {
+        let off = (p[0] + q[0] - 0.04).hypot(p[1] + q[1] - 0.04);
+        assert!(
+            off < 0.01 * length,
+            "{p:?} and {q:?}: {off:e} m off symmetry"
+        );
+    }
+    for w in a.windows(2) {
+        let heading = (w[1][1] - w[0][1]).atan2(w[1][0] - w[0][0]).to_degrees();
+        assert!(heading.abs() < 5.0, "crack 0 heading {heading} deg");
+    }
+}

@@ -56,8 +56,10 @@
 //! qualify, the sites are taken in the order of their lambda (then node number), each at
 //! least `min_spacing` from those taken, at most `max_simultaneous` of them.
 //!
-//! Implemented in the quasi-static (LEFM) mode; the explicit and the cohesive quasi-static
-//! modes do not initiate yet (`docs/topology.md`).
+//! Implemented in the quasi-static modes: LEFM (the stresses scale with the load factor)
+//! and cohesive (a surface node's sigma_1 / sigma_max is compared with the tips' trigger
+//! ratios at each equilibrium of the load search); the explicit mode does not initiate yet
+//! (`docs/topology.md`).
 
 use serde::{Deserialize, Serialize};
 
@@ -341,17 +343,15 @@ pub(super) fn select(
 }
 
 /// A warning when the case asks for initiation in a mode that does not initiate yet (module
-/// doc): only the quasi-static (LEFM) mode does.
+/// doc): the explicit mode.
 pub(super) fn mode_warning(case: &Case) -> Option<String> {
-    (case.initiation.is_some() && case.solver.method != crate::case::Method::QuasiStatic).then(
-        || {
-            format!(
-                "initiation is implemented in the quasi_static mode only: in this {} run no crack \
+    (case.initiation.is_some() && case.solver.method == crate::case::Method::Explicit).then(|| {
+        format!(
+            "initiation is implemented in the quasi-static modes only: in this {} run no crack \
              starts from a free surface",
-                case.solver.method.name()
-            )
-        },
-    )
+            case.solver.method.name()
+        )
+    })
 }
 
 /// One initiation, as `summary.json` lists it (`initiations`).

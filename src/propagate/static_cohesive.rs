@@ -3,6 +3,7 @@
 
 use std::time::Instant;
 
+use super::initiation::{select, Site, SurfaceWatch};
 use super::records::SecantStats;
 use super::trigger::{trigger_check, watched_dofs, TriggerTips};
 use super::{Run, SolveEnd};
@@ -19,7 +20,10 @@ impl Run<'_> {
     /// element a spring of its secant stiffness and its damage grown with the load
     /// ([`crate::solve::secant`]). The solver then holds that state (v = 0, the grown history,
     /// time t* on the programme) for the direction and write steps; one history row per
-    /// increment. The end of the load programme if no tip triggers before it.
+    /// increment. The end of the load programme if no tip triggers before it. With
+    /// `initiation`, the free surfaces compete with the tips: a watched surface node's
+    /// ratio is sigma_1 / sigma_max at the same equilibrium, and the sites within the tie of
+    /// the largest ratio start cracks (`carry.initiations`, [`super::initiation`]).
     pub(super) fn secant_solve_step(
         &mut self,
         mesh: &Mesh,
@@ -29,6 +33,7 @@ impl Run<'_> {
     ) -> Result<SolveEnd> {
         let t0 = Instant::now();
         let case = self.case;
+        self.carry.initiations.clear();
         let ramp_time = quasi_static::proportional_ramp(case)?;
         let g_ref = crate::case::ramp_displacement(end_time, ramp_time);
         let law = crate::fem::cohesive::Bilinear::new(&case.cohesive);
@@ -71,15 +76,33 @@ impl Run<'_> {
                 })
                 .collect()
         };
+        // (site, sigma_1 / sigma_max) of every watched surface node in tension
+        let mut watch = case
+            .initiation
+            .map(|i| SurfaceWatch::new(mesh, case, &self.geometry, i.min_spacing));
+        let strength = case.cohesive.strength;
+        let theta_range = case.propagation.theta_range_rad;
+        let mut site_ratios = |eq: &crate::solve::secant::Secant| -> Result<Vec<(Site, f64)>> {
+            let Some(w) = watch.as_mut() else {
+                return Ok(Vec::new());
+            };
+            let u = sys.displacement(eq)?;
+            Ok(w.sites_linear(mesh, &u, &case.material, theta_range)
+                .into_iter()
+                .map(|s| (s, s.sigma_1 / strength))
+                .collect())
+        };
         let lambda_from = self.carry.load_factor.unwrap_or(0.0);
         let range = crate::solve::secant::LoadRange {
             from: lambda_from,
             max: 1.0,
         };
         let reach = crate::solve::secant::reach_trigger(&sys, range, &floor, |eq| {
+            let sites = site_ratios(eq)?;
             Ok(tip_ratios(eq)
                 .iter()
                 .map(|r| r.2)
+                .chain(sites.iter().map(|s| s.1))
                 .fold(f64::NEG_INFINITY, f64::max))
         })?;
         let (eq, evaluations, end) = match reach {
@@ -87,12 +110,31 @@ impl Run<'_> {
                 eq, evaluations, ..
             } => {
                 let ratios = tip_ratios(&eq);
-                let top = ratios.iter().map(|r| r.2).fold(f64::NEG_INFINITY, f64::max);
+                let sites = site_ratios(&eq)?;
+                let top = ratios
+                    .iter()
+                    .map(|r| r.2)
+                    .chain(sites.iter().map(|s| s.1))
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let tie = self.case.propagation.trigger_tie;
                 let tips = ratios
                     .iter()
-                    .filter(|r| r.2 >= top * (1.0 - self.case.propagation.trigger_tie))
+                    .filter(|r| r.2 >= top * (1.0 - tie))
                     .map(|r| (r.0, r.1))
                     .collect();
+                if let Some(init) = case.initiation {
+                    // as load factors (1 / ratio) for the shared selection rule
+                    let as_lambda: Vec<(Site, f64)> =
+                        sites.iter().map(|&(s, r)| (s, 1.0 / r)).collect();
+                    let chosen = select(
+                        &as_lambda,
+                        1.0 / top,
+                        tie,
+                        init.min_spacing,
+                        init.max_simultaneous,
+                    );
+                    self.carry.initiations = chosen.iter().map(|(s, _)| (*s, s.sigma_1)).collect();
+                }
                 (eq, evaluations, SolveEnd::Triggered(tips))
             }
             crate::solve::secant::Reach::NotReached {
