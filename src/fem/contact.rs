@@ -266,19 +266,20 @@ impl ToolGeometry {
     /// normal; the potential 1/2 k_n A g^2 is continuous and the force its gradient (g_0
     /// fixed). The facing rule alone measured g_f at once at an edge the surface does not
     /// face, so there the stored energy jumped from zero. At a pre-cut's mouth under a
-    /// bevel needle whose
-    /// straight face runs down the cut, the mouth node of the body under the bevel lies on
-    /// the straight face (its surface, the crack face, faces the same way as that face):
+    /// bevel needle whose straight face runs down the cut, the mouth node of the body under
+    /// the bevel lies on the straight face (its surface, the crack face, faces the same way
+    /// as that face):
     ///
     /// ```text
     ///     H                     bevel face (faces the node's surface), straight face at x = 0
     ///        \   tool
     ///           \    |  o      the mouth node o, a hair inside the straight face and h
-    ///              \ |         above the point P: facing rule g = h cos(alpha - 90 deg)...,
-    ///                 P         the nearest edge g = the hair (the edge it came through)
+    ///              \ |         above the point P
+    ///                 P
     ///    body top  ---+--- body top, the crack faces below x = 0
     /// ```
-    /// (facing rule: g = h sin(alpha), alpha the bevel angle; nearest edge: g = the hair).
+    /// facing rule: g = h sin(alpha), alpha the bevel angle (the depth below the bevel
+    /// face); nearest edge: g = the hair (the straight face it came through).
     ///
     /// With the 75 deg bevel the needle case's mouth node got g = 25 nm at once when it
     /// moved 7 pm across the straight face, 3.2e-13 J from nothing, which the penalty
