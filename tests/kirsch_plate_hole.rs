@@ -61,6 +61,54 @@ fn kirsch_plate_hole_initiates_the_same_with_cohesive_springs() {
     initiates_at_the_hole_and_runs_normal_to_the_load(&case);
 }
 
+/// The same in the explicit method (the default), started statically
+/// (`solver.static_start`: the static state at 90% of the first surface node's strength,
+/// its velocity included, instead of 1.56 ms of ramp-up at dt = 9.8 ns). The load
+/// programme ends at 1.733 ms, where the remote stress is 5% above sigma_max / K_tg (the
+/// load point moves at v = 0.2 m/s after half the 1 ms ramp: u = v (t - 0.5 ms); the plate's
+/// measured stiffness F / u = 8.45 MN/m), so a later initiation fails the test, and the run
+/// stops soon after the cracks start: their growth needs the load up by half again (the
+/// new cracks' cohesive segments carry load; measured 3.03 kN against 1.99 kN at
+/// initiation) at a time step 5 times smaller (2.0 ns), 0.3 million steps. So this test
+/// checks where, when and in which direction the cracks start, and that the march is
+/// quasi-static (kinetic / strain energy below 1% on the approach).
+///
+/// Measured: both start in iteration 0 at (20.049, 10.999) and (20.000, 9.000) mm, remote
+/// stress 19.95 MPa (0.55% above 19.84 MPa), 0.30 and 0.12 deg off the normal; kinetic /
+/// strain energy 0.016% on the approach.
+#[test]
+fn kirsch_plate_hole_initiates_the_same_in_the_explicit_method() {
+    let mut case = Case::from_file(&case_dir(CASE).join("case.json")).expect("valid case");
+    case.solver.method = tearpath::case::Method::Explicit;
+    case.solver.static_start = true;
+    case.solver.end_time = Some(1.733e-3);
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("run");
+    let s = run(&case, &dir, &RunOptions::default()).expect("the case runs to its end");
+    assert_eq!(s.status, RunStatus::Finished, "{}", s.reason);
+    assert!(
+        s.static_start.is_some(),
+        "started statically: {:?}",
+        s.notes
+    );
+    let ratio = s.kinetic_strain_ratio_approach.expect("a first trigger");
+    assert!(
+        ratio < 0.01,
+        "kinetic / strain energy {ratio} on the approach"
+    );
+    assert_starts_at_the_hole(&case, &s.initiations);
+    // the first segments normal to the load (along y), away from the hole
+    let path = read_json(&dir.join("path.json"));
+    for c in 0..2 {
+        let pts: Vec<[f64; 2]> =
+            serde_json::from_value(path["cracks"][c]["points"].clone()).unwrap();
+        let (dx, dy) = (pts[1][0] - pts[0][0], pts[1][1] - pts[0][1]);
+        let from_y = dx.atan2(dy.abs()).to_degrees();
+        assert!(from_y.abs() < 5.0, "crack {c} starts {from_y:.1} deg off y");
+        assert_eq!(dy.signum(), (pts[0][1] - 0.01).signum(), "into the body");
+    }
+}
+
 /// Runs `case` (the Kirsch plate in one of the static modes) and checks the reference of
 /// the module doc: two cracks from the hole's top and bottom at sigma_max / K_tg within 5%,
 /// both running normal to the load.
@@ -73,40 +121,8 @@ fn initiates_at_the_hole_and_runs_normal_to_the_load(case: &Case) {
     let dir = out.path().join("run");
     let s = run(case, &dir, &RunOptions::default()).expect("the case runs to its end");
     assert_eq!(s.status, RunStatus::Finished, "{}", s.reason);
-
-    // two cracks, started together, from the hole's top and bottom
-    let (center, a, w, t) = ([0.02, 0.01], 0.001, 0.02, case.thickness);
-    let h = case
-        .initiation
-        .and_then(|i| i.surface_size)
-        .expect("refined");
-    assert_eq!(s.initiations.len(), 2, "{:?}", s.initiations);
-    let mut tops = 0;
-    for i in &s.initiations {
-        assert_eq!(i.iteration, 0, "{i:?}");
-        assert_eq!(i.on, tearpath::geometry::Touch::Hole(0), "{i:?}");
-        let r = ((i.point[0] - center[0]).powi(2) + (i.point[1] - center[1]).powi(2)).sqrt();
-        assert!((r - a).abs() < 1e-9, "the mouth is {r} m from the centre");
-        // theta = +-90 deg from the load axis: x at the centre's within 1.5 surface elements
-        assert!(
-            (i.point[0] - center[0]).abs() < 1.5 * h,
-            "not at the hole's top or bottom: {i:?}"
-        );
-        tops += usize::from(i.point[1] > center[1]);
-        // the first segment normal to sigma_1 (tangential): along the surface normal
-        assert!(i.from_normal_deg.abs() < 5.0, "{i:?}");
-        // the remote stress at initiation against sigma_max / K_tg (finite width)
-        let remote = i.load_force.abs() / (w * t);
-        let d_over_w = 2.0 * a / w;
-        let expected = case.cohesive.strength / (k_tn(d_over_w) / (1.0 - d_over_w));
-        assert!(
-            (remote / expected - 1.0).abs() < 0.05,
-            "remote stress {remote:e} Pa at initiation, expected {expected:e} Pa within 5%"
-        );
-    }
-    assert_eq!(tops, 1, "one crack from the top, one from the bottom");
-
-    // both run normal to the load (along y), away from the hole
+    assert_starts_at_the_hole(case, &s.initiations);
+    let center = [0.02, 0.01];
     let path = read_json(&dir.join("path.json"));
     let cracks: Vec<Vec<[f64; 2]>> = (0..2)
         .map(|c| serde_json::from_value(path["cracks"][c]["points"].clone()).unwrap())
@@ -135,4 +151,41 @@ fn initiates_at_the_hole_and_runs_normal_to_the_load(case: &Case) {
             last[0] - first[0]
         );
     }
+}
+
+/// The initiations of a Kirsch run against the module doc's reference: two, in iteration
+/// 0, at the hole's top and bottom (within 1.5 surface elements), their first segment
+/// within 5 deg of the surface normal, at a remote stress F / (W t) within 5% of
+/// sigma_max / K_tg.
+fn assert_starts_at_the_hole(case: &Case, initiations: &[tearpath::propagate::InitiationRecord]) {
+    let (center, a, w, t) = ([0.02, 0.01], 0.001, 0.02, case.thickness);
+    let h = case
+        .initiation
+        .and_then(|i| i.surface_size)
+        .expect("refined");
+    assert_eq!(initiations.len(), 2, "{initiations:?}");
+    let mut tops = 0;
+    for i in initiations {
+        assert_eq!(i.iteration, 0, "{i:?}");
+        assert_eq!(i.on, tearpath::geometry::Touch::Hole(0), "{i:?}");
+        let r = ((i.point[0] - center[0]).powi(2) + (i.point[1] - center[1]).powi(2)).sqrt();
+        assert!((r - a).abs() < 1e-9, "the mouth is {r} m from the centre");
+        // theta = +-90 deg from the load axis: x at the centre's within 1.5 surface elements
+        assert!(
+            (i.point[0] - center[0]).abs() < 1.5 * h,
+            "not at the hole's top or bottom: {i:?}"
+        );
+        tops += usize::from(i.point[1] > center[1]);
+        // the first segment normal to sigma_1 (tangential): along the surface normal
+        assert!(i.from_normal_deg.abs() < 5.0, "{i:?}");
+        // the remote stress at initiation against sigma_max / K_tg (finite width)
+        let remote = i.load_force.abs() / (w * t);
+        let d_over_w = 2.0 * a / w;
+        let expected = case.cohesive.strength / (k_tn(d_over_w) / (1.0 - d_over_w));
+        assert!(
+            (remote / expected - 1.0).abs() < 0.05,
+            "remote stress {remote:e} Pa at initiation, expected {expected:e} Pa within 5%"
+        );
+    }
+    assert_eq!(tops, 1, "one crack from the top, one from the bottom");
 }

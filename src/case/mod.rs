@@ -298,8 +298,9 @@ pub struct Propagation {
     pub rings_from_critical_distance: bool,
     /// How the ring criterion picks and keeps the rings' extrema.
     pub ring_rule: RingRule,
-    /// Static modes: tips within this fraction of the smallest load factor trigger together
-    /// \[-\] (`propagation.trigger_tie`).
+    /// Tips (and surface sites) within this fraction of the smallest load factor (static
+    /// modes) or of the largest trigger ratio (explicit) trigger together \[-\]
+    /// (`propagation.trigger_tie`; default 1e-3, 0 in the explicit method).
     pub trigger_tie: f64,
 }
 

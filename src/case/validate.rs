@@ -106,6 +106,10 @@ impl Case {
         let mesh = mesh(&c, &raw.mesh)?;
         let solver = solver(&c, &raw.solver, &material)?;
         let mut propagation = propagation(&c, &raw.propagation, &mesh, &cohesive, &material)?;
+        if raw.propagation.trigger_tie.is_none() && solver.method == super::raw::Method::Explicit {
+            // the explicit method's old rule, unchanged: only the tips past their limit
+            propagation.trigger_tie = 0.0;
+        }
         let tools = tools(
             &c,
             &raw.tools,
@@ -714,8 +718,8 @@ fn refine_for_rings(mut mesh: MeshSizes, p: &PropagationFile, prop: &Propagation
     mesh
 }
 
-/// Reads `propagation.trigger_tie`; produces the tie of the static modes \[-\]: finite, in
-/// \[0, 0.5\] (default [`crate::solve::quasi_static::TIE`]).
+/// Reads `propagation.trigger_tie`; produces the tie \[-\]: finite, in \[0, 0.5\] (default
+/// [`crate::solve::quasi_static::TIE`]; 0 in the explicit method, set by the caller).
 fn trigger_tie(c: &Checker, p: &PropagationFile) -> Result<f64> {
     let tie = p.trigger_tie.unwrap_or(crate::solve::quasi_static::TIE);
     if !(tie.is_finite() && (0.0..=0.5).contains(&tie)) {

@@ -4,10 +4,11 @@
 use std::time::Instant;
 
 use super::history::{max_balance_error, HistoryRow};
+use super::initiation::{plane_modulus, select, Site, SurfaceWatch};
 use super::records::StaticStartRecord;
 use super::trigger::{all_failed, trigger_check, TriggerTips, CHECK_EVERY};
 use super::{Event, Run, SolveEnd};
-use crate::case::STATIC_START_FRACTION;
+use crate::case::{Case, Geometry, STATIC_START_FRACTION};
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::solve::explicit::{RunEnd, Solver};
@@ -42,8 +43,8 @@ impl Run<'_> {
     /// Static start (explicit mode, iteration 0, `solver.static_start`): instead of ramping
     /// up step by step, put the solver at the quasi-static state of the load programme
     /// ([`StaticField::state_at`]: u and v = du/dt of the static solution) at the time t*
-    /// where the first tip's trigger value reaches [`STATIC_START_FRACTION`] of the trigger
-    /// stress; the counters declare W_ext = strain + kinetic energy there. Not applied (a
+    /// where the first tip's trigger value (or watched surface node's sigma_1, with
+    /// `initiation`) reaches [`STATIC_START_FRACTION`] of its limit ([`static_start_time`]); the counters declare W_ext = strain + kinetic energy there. Not applied (a
     /// note in `summary.json` says why) where that state is not what the explicit ramp-up
     /// reaches: cohesive elements in the initial mesh, damping, or no trigger before the
     /// end of the programme.
@@ -76,29 +77,23 @@ impl Run<'_> {
             return Ok(());
         }
         let field = StaticField::solve(mesh, self.case, end_time)?;
-        let limit = STATIC_START_FRACTION * quasi_static::trigger_stress(self.case);
-        let Some(reached) = field.reach(limit).filter(|r| r.time < end_time) else {
-            skip("the load programme does not bring a tip near the trigger");
+        let Some(time) =
+            static_start_time(self.case, &self.geometry, mesh, &field).filter(|&t| t < end_time)
+        else {
+            skip("the load programme does not bring a tip or a watched surface near the trigger");
             return Ok(());
         };
-        let (u, v) = field.state_at(reached.time);
-        quasi_static::set_static_state(
-            solver,
-            self.case,
-            u,
-            Some(v),
-            reached.time,
-            CohesiveStart::Keep,
-        )?;
+        let (u, v) = field.state_at(time);
+        quasi_static::set_static_state(solver, self.case, u, Some(v), time, CohesiveStart::Keep)?;
         let e = solver.energies();
         self.rec.summary.static_start = Some(StaticStartRecord {
-            time_s: reached.time,
+            time_s: time,
             trigger_fraction: STATIC_START_FRACTION,
             strain_j: e.strain,
             kinetic_j: e.kinetic,
         });
         self.report(&Event::StaticStart {
-            time: reached.time,
+            time,
             fraction: STATIC_START_FRACTION,
         });
         self.rec.summary.wall_s.solving += t0.elapsed().as_secs_f64();
@@ -122,7 +117,13 @@ impl Run<'_> {
             mut patches,
             pairs: tip_pairs,
         } = TriggerTips::new(mesh, case);
-        let mut triggered: Vec<(usize, f64)> = Vec::new();
+        // (tip, trigger value, value / limit) of every growing tip at the last check
+        let mut ratios: Vec<(usize, f64, f64)> = Vec::with_capacity(growing.len());
+        let mut site_top = f64::NEG_INFINITY;
+        let watch = case
+            .initiation
+            .map(|i| SurfaceWatch::new(mesh, case, &self.geometry, i.min_spacing));
+        let (e_plane, strength) = (plane_modulus(&case.material), case.cohesive.strength);
         let history = &mut self.io.history;
         let interval = case.solver.output_interval.unwrap_or(end_time / 1000.0);
         let cut = self.carry.cut;
@@ -163,7 +164,7 @@ impl Run<'_> {
             if cut {
                 return all_failed(s);
             }
-            triggered.clear();
+            ratios.clear();
             for (j, &tip) in growing.iter().enumerate() {
                 let t = &mesh.tips[tip];
                 let stress = |patch: &mut TipPatch| {
@@ -177,12 +178,20 @@ impl Run<'_> {
                     .and_then(|p| s.cohesive_probe(p))
                     .map(|c| c.damage[0].max(c.damage[1]));
                 let (value, limit) = trigger_check(case, damage, || stress(&mut patches[j]));
-                if value >= limit {
-                    triggered.push((tip, value));
-                }
+                ratios.push((tip, value, value / limit));
             }
-            !triggered.is_empty()
+            site_top = watch.as_ref().map_or(f64::NEG_INFINITY, |w| {
+                w.top_ratio(mesh, s.displacement(), e_plane, strength)
+            });
+            top_ratio(&ratios, site_top) >= 1.0
         })?;
+        let at_trigger =
+            matches!(end, RunEnd::Stopped) && !cut && stop_signal.is_none() && io_err.is_none();
+        let triggered = if at_trigger {
+            self.tied(mesh, solver, watch, &ratios, site_top)
+        } else {
+            Vec::new()
+        };
         if let Some(e) = io_err {
             return Err(e);
         }
@@ -193,7 +202,7 @@ impl Run<'_> {
             .summary
             .kinetic_strain_ratio_first_trigger
             .is_none()
-            && !triggered.is_empty()
+            && at_trigger
         {
             let e = solver.energies();
             let ratio = if e.strain > 0.0 {
@@ -225,11 +234,133 @@ impl Run<'_> {
             RunEnd::Stopped => SolveEnd::Triggered(triggered),
         })
     }
+
+    /// At a trigger check that stopped the march (some ratio >= 1): reads the tips' ratios
+    /// (tip, trigger value, value / limit) and the surface's largest sigma_1 / sigma_max
+    /// `site_top`; returns the tips that advance, those past their limit or within
+    /// `propagation.trigger_tie` of the largest ratio r_top (tips and sites):
+    ///
+    /// ```text
+    ///   tip i advances  <=>  r_i >= 1  or  r_i >= r_top (1 - tie)                     [-]
+    /// ```
+    ///
+    /// and writes the surface sites within the tie into `carry.initiations` (their headings
+    /// from the explicit stress recovered on the surface band, [`select`]'s spacing and cap).
+    fn tied(
+        &mut self,
+        mesh: &Mesh,
+        solver: &Solver,
+        watch: Option<SurfaceWatch<'_>>,
+        ratios: &[(usize, f64, f64)],
+        site_top: f64,
+    ) -> Vec<(usize, f64)> {
+        let case = self.case;
+        let tie = case.propagation.trigger_tie;
+        let top = top_ratio(ratios, site_top);
+        self.carry.initiations.clear();
+        if let (Some(init), Some(mut w)) = (case.initiation, watch) {
+            if site_top >= top * (1.0 - tie) {
+                let sites = w.sites(
+                    mesh,
+                    solver.displacement(),
+                    &case.material,
+                    |e| {
+                        let st = solver.element_stress(e);
+                        [st[0], st[1], st[2], solver.element_sed(e)]
+                    },
+                    case.propagation.theta_range_rad,
+                );
+                // as load factors (1 / ratio) for the shared selection rule
+                let strength = case.cohesive.strength;
+                let as_lambda: Vec<(Site, f64)> =
+                    sites.iter().map(|&s| (s, strength / s.sigma_1)).collect();
+                let chosen = select(
+                    &as_lambda,
+                    1.0 / top,
+                    tie,
+                    init.min_spacing,
+                    init.max_simultaneous,
+                );
+                self.carry.initiations = chosen.iter().map(|(s, _)| (*s, s.sigma_1)).collect();
+            }
+        }
+        tied_tips(ratios, top, tie)
+    }
+}
+
+/// The time \[s\] of the static start on `field` (the linear static solution at the
+/// reference time): where the first tip's trigger value, or with `initiation` the
+/// first watched surface node's sigma_1 (edge strain, [`SurfaceWatch::top_ratio`]),
+/// reaches [`STATIC_START_FRACTION`] of its limit. The static solution scales with the
+/// load factor lambda, so a surface ratio r_ref at the reference gives
+/// lambda = fraction / r_ref. None if neither ever gets there.
+fn static_start_time(
+    case: &Case,
+    geometry: &Geometry,
+    mesh: &Mesh,
+    field: &StaticField,
+) -> Option<f64> {
+    let limit = STATIC_START_FRACTION * quasi_static::trigger_stress(case);
+    let tips = field.reach(limit).map_or(f64::INFINITY, |r| r.load_factor);
+    let surface = case.initiation.map_or(f64::INFINITY, |i| {
+        let w = SurfaceWatch::new(mesh, case, geometry, i.min_spacing);
+        let r = w.top_ratio(
+            mesh,
+            &field.u_ref,
+            plane_modulus(&case.material),
+            case.cohesive.strength,
+        );
+        if r > 0.0 {
+            STATIC_START_FRACTION / r
+        } else {
+            f64::INFINITY
+        }
+    });
+    let lambda = tips.min(surface);
+    lambda
+        .is_finite()
+        .then(|| crate::case::ramp_time_at(lambda * field.g_ref, field.ramp_time))
+}
+
+/// Of the tips' ratios (tip, value, value / limit), the (tip, value) of those past their
+/// limit or within `tie` of the largest ratio `top` ([`Run::tied`]).
+fn tied_tips(ratios: &[(usize, f64, f64)], top: f64, tie: f64) -> Vec<(usize, f64)> {
+    ratios
+        .iter()
+        .filter(|r| r.2 >= 1.0 || r.2 >= top * (1.0 - tie))
+        .map(|r| (r.0, r.1))
+        .collect()
+}
+
+/// The largest of the tips' ratios (tip, value, value / limit) and the surface's
+/// `site_top` \[-\]; -inf if there are none.
+fn top_ratio(ratios: &[(usize, f64, f64)], site_top: f64) -> f64 {
+    ratios.iter().map(|r| r.2).fold(site_top, f64::max)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tips_past_the_limit_or_within_the_tie_of_the_largest_ratio_advance() {
+        let ratios = [
+            (0, 1.0, 1.02),
+            (1, 1.0, 0.99),
+            (2, 1.0, 0.95),
+            (3, 1.0, 1.001),
+        ];
+        let tips =
+            |top, tie| -> Vec<usize> { tied_tips(&ratios, top, tie).iter().map(|t| t.0).collect() };
+        // tie 0 (the explicit default): only the tips past their limit
+        assert_eq!(tips(1.02, 0.0), vec![0, 3]);
+        // 3% below 1.02 is 0.9894: tip 1 joins, tip 2 does not
+        assert_eq!(tips(1.02, 0.03), vec![0, 1, 3]);
+        // a surface site's ratio 1.2 on top: tips within the tie of it, and those past 1
+        assert_eq!(tips(1.2, 0.2), vec![0, 1, 3]);
+        assert_eq!(top_ratio(&ratios, 1.2), 1.2);
+        assert_eq!(top_ratio(&ratios, f64::NEG_INFINITY), 1.02);
+    }
 
     #[test]
     fn approach_ratio_averages_over_the_phase_of_a_vibration() {

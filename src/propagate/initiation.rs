@@ -56,10 +56,11 @@
 //! qualify, the sites are taken in the order of their lambda (then node number), each at
 //! least `min_spacing` from those taken, at most `max_simultaneous` of them.
 //!
-//! Implemented in the quasi-static modes: LEFM (the stresses scale with the load factor)
-//! and cohesive (a surface node's sigma_1 / sigma_max is compared with the tips' trigger
-//! ratios at each equilibrium of the load search); the explicit mode does not initiate yet
-//! (`docs/topology.md`).
+//! Implemented in all three modes: quasi-static LEFM (the stresses scale with the load
+//! factor), quasi-static cohesive (a surface node's sigma_1 / sigma_max is compared with the
+//! tips' trigger ratios at each equilibrium of the load search) and explicit (the same
+//! ratio at every trigger check of the time march, [`SurfaceWatch::top_ratio`]; the sites
+//! and their headings are read only once the march stops; `docs/topology.md`).
 
 use serde::{Deserialize, Serialize};
 
@@ -150,6 +151,18 @@ impl<'m> SurfaceWatch<'m> {
         SurfaceWatch { nodes, field }
     }
 
+    /// The largest sigma_1 / sigma_max \[-\] over the watched nodes, sigma_1 from the edges'
+    /// tangential strain of `u` \[m\] (module doc; `e_plane` = E' \[Pa\], `strength` =
+    /// sigma_max \[Pa\]); -inf without watched nodes. O(watched nodes), no allocation: the
+    /// explicit method's check at every trigger check.
+    pub(super) fn top_ratio(&self, mesh: &Mesh, u: &[f64], e_plane: f64, strength: f64) -> f64 {
+        self.nodes
+            .iter()
+            .map(|s| e_plane * tangential_strain(mesh, u, s.node, s.along) / strength)
+            .filter(|r| r.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
     /// The sites of the small-strain field of `u` \[m\] (module doc): every watched node in
     /// tension, with its sigma_1 and the heading of a crack started there.
     pub(super) fn sites_linear(
@@ -180,8 +193,7 @@ impl<'m> SurfaceWatch<'m> {
         value: impl Fn(usize) -> [f64; N_COMP],
         theta_range: f64,
     ) -> Vec<Site> {
-        let (e, nu) = (material.young_modulus, material.poisson_ratio);
-        let e_plane = e / (1.0 - nu * nu);
+        let e_plane = plane_modulus(material);
         let Some(field) = self.field.as_mut() else {
             return Vec::new();
         };
@@ -203,6 +215,12 @@ impl<'m> SurfaceWatch<'m> {
             })
             .collect()
     }
+}
+
+/// The plane-strain modulus E' = E / (1 - nu^2) \[Pa\] (module doc).
+pub(super) fn plane_modulus(material: &Material) -> f64 {
+    let (e, nu) = (material.young_modulus, material.poisson_ratio);
+    e / (1.0 - nu * nu)
 }
 
 /// Largest principal stress \[Pa\] of `[s_xx, s_yy, s_xy, ..]` and its direction \[rad\]
@@ -340,18 +358,6 @@ pub(super) fn select(
         }
     }
     taken
-}
-
-/// A warning when the case asks for initiation in a mode that does not initiate yet (module
-/// doc): the explicit mode.
-pub(super) fn mode_warning(case: &Case) -> Option<String> {
-    (case.initiation.is_some() && case.solver.method == crate::case::Method::Explicit).then(|| {
-        format!(
-            "initiation is implemented in the quasi-static modes only: in this {} run no crack \
-             starts from a free surface",
-            case.solver.method.name()
-        )
-    })
 }
 
 /// One initiation, as `summary.json` lists it (`initiations`).

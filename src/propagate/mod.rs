@@ -263,7 +263,6 @@ pub fn run_with(
     let history = History::create(&out.join("history.csv"), &history::tool_header(case))?;
     let mut r = Run::new(case, solve_case, out, observer, (history, reserve));
     let plausible = crate::case::plausibility::plausibility_warnings(case);
-    let plausible = plausible.into_iter().chain(initiation::mode_warning(case));
     for w in case_warnings(case).into_iter().chain(plausible) {
         r.warn(w);
     }
