@@ -10,7 +10,7 @@ use crate::mesh::map as mapping;
 use crate::mesh::patch;
 use crate::mesh::transfer;
 use crate::mesh::Mesh;
-use crate::solve::explicit::{Energies, Solver, SolverState};
+use crate::solve::explicit::{tool_depths, Energies, Solver, SolverState};
 
 /// What the loop keeps of the previous iteration.
 #[derive(Clone, serde::Serialize, serde::Deserialize)]
@@ -82,6 +82,12 @@ impl Run<'_> {
             patch::copy::copy_kept(&mut mapped.v, &old.v, 2, map);
         }
         solver.set_state(&mapped)?;
+        let contact_depth_taken_m = if self.case.tools.is_empty() {
+            0.0
+        } else {
+            let g_old = tool_depths(&prev.mesh, self.case, &old.u, old.time);
+            solver.seed_contact(&node_map.apply(&g_old.nodes, 1)?, &g_old.corners)?
+        };
         let velocity_scale = match self.case.solver.velocity_transfer {
             VelocityTransfer::Interpolated => None,
             VelocityTransfer::EnergyConsistent => Some(consistent_velocity(
@@ -103,6 +109,9 @@ impl Run<'_> {
             energy_change_j: held(&after) - held(&prev.energies),
             balance_error_before: prev.energies.balance_error,
             balance_error_after: after.balance_error,
+            contact_stored_before: prev.energies.contact_stored,
+            contact_stored_after: after.contact_stored,
+            contact_depth_taken_m,
             velocity_scale,
         });
         self.rec.summary.wall_s.mapping += t0.elapsed().as_secs_f64();
@@ -111,9 +120,10 @@ impl Run<'_> {
 }
 
 /// The energy the state holds that a mapping can change: strain + kinetic + stored
-/// cohesive energy \[J\] (the counters carry over unchanged).
+/// cohesive energy + stored tool-contact penalty energy \[J\] (the counters carry over
+/// unchanged).
 fn held(e: &Energies) -> f64 {
-    e.strain + e.kinetic + e.cohesive_elastic
+    e.strain + e.kinetic + e.cohesive_elastic + e.contact_stored
 }
 
 /// `solver.velocity_transfer = "energy_consistent"`: correct the interpolated velocity in

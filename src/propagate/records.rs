@@ -201,7 +201,7 @@ pub struct RemeshRecord {
     /// Kinetic energy before / after mapping \[J\].
     pub kinetic_before: f64,
     pub kinetic_after: f64,
-    /// Change of strain + kinetic + stored cohesive energy the mapping caused \[J\]
+    /// Change of strain + kinetic + stored cohesive + stored tool-contact energy the mapping caused \[J\]
     /// (positive: energy created; the counters carry over, so all of it goes into the
     /// balance error).
     #[serde(default)]
@@ -211,6 +211,17 @@ pub struct RemeshRecord {
     pub balance_error_before: f64,
     #[serde(default)]
     pub balance_error_after: f64,
+    /// Penalty energy stored in the tool contact before / after the mapping \[J\] (0
+    /// without tools).
+    #[serde(default)]
+    pub contact_stored_before: f64,
+    #[serde(default)]
+    pub contact_stored_after: f64,
+    /// Depth not counted by the new mesh's contact entries that were inside a tool after
+    /// the mapping, summed over them \[m\] (`Solver::seed_contact`: a new surface node
+    /// inside the tool counts its depth from where the mapping put it).
+    #[serde(default)]
+    pub contact_depth_taken_m: f64,
     /// `velocity_transfer = "energy_consistent"`: the factor on the interpolated velocity's
     /// fluctuation that restored the old kinetic energy \[-\] (1: out of reach, left
     /// interpolated).

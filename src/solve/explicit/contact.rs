@@ -30,7 +30,7 @@
 //! node of mass m (the corner pass, `corners.rs`, can push it through either edge), so
 //! dt_contact = min 2 sqrt(m / k) ([`ContactSet::dt`]).
 
-use super::corners::{corner_force, Claim};
+use super::corners::{claim_corners, claim_depth, corner_force, Claim};
 use crate::case::{Case, Point, ToolMotion};
 use crate::fem::contact::{node_contact, ContactLaw, NodeContact, ToolGeometry};
 use crate::mesh::Mesh;
@@ -348,6 +348,127 @@ pub(crate) fn account(
     counters.friction_dissipated += cs.dissipated;
 }
 
+/// Per node of the mesh, the depth g its first-pass contact counts at displacements `u`
+/// and tool offsets `offs` \[m\] (the largest over the tools; 0 off the free surface or
+/// outside every tool), each entry's state as it is (`gap0` of an engaged entry, the entry
+/// rule of [`ToolGeometry::project_node`] for one not engaged; the states are not changed).
+pub(crate) fn node_depths(
+    set: &ContactSet,
+    x: &[f64],
+    u: &[f64],
+    offs: &[Point; MAX_TOOLS],
+) -> Vec<f64> {
+    let mut g = vec![0.0; x.len() / 2];
+    for e in &set.nodes {
+        let (i, k) = (e.node as usize, e.tool as usize);
+        let p = pos(x, u, i);
+        let xl = [p[0] - offs[k][0], p[1] - offs[k][1]];
+        let geo = &set.tools[k].geo;
+        if !geo.in_bbox(xl) {
+            continue;
+        }
+        let mut st = e.state;
+        let pr = geo.project_node(xl, surface_normal(e, x, u, p), &mut st);
+        if pr.inside {
+            g[i] = f64::max(g[i], pr.distance);
+        }
+    }
+    g
+}
+
+/// How deep the tools are in the body (the old mesh's side of a remesh,
+/// [`seed_entries`]).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ToolDepths {
+    /// Per node: the depth its first-pass contact counts ([`node_depths`], each entry as
+    /// if not engaged); 0 off the free surface or outside every tool \[m\].
+    pub nodes: Vec<f64>,
+    /// Per convex tool corner (the tools' in order): its depth behind the surface that
+    /// holds it, before any `d0` (`corners::claim_depth`); 0 outside the body \[m\].
+    pub corners: Vec<f64>,
+}
+
+/// [`ToolDepths`] of `mesh` at displacements `u` \[m\] and time `t` \[s\]; empty
+/// without tools.
+pub fn tool_depths(mesh: &Mesh, case: &Case, u: &[f64], t: f64) -> ToolDepths {
+    let mut set = ContactSet::build(mesh, case);
+    let x: Vec<f64> = mesh.nodes.iter().flat_map(|p| [p[0], p[1]]).collect();
+    if set.nodes.is_empty() || u.len() != x.len() {
+        return ToolDepths::default();
+    }
+    let offs = offsets(&set.tools, t);
+    claim_corners(&set.surface, &set.tools, (&x, u), &offs, &mut set.claims);
+    ToolDepths {
+        nodes: node_depths(&set, &x, u, &offs),
+        corners: corner_depths(&set, &x, u, &offs),
+    }
+}
+
+/// Per convex tool corner, its depth in the body under its present claim \[m\].
+fn corner_depths(set: &ContactSet, x: &[f64], u: &[f64], offs: &[Point; MAX_TOOLS]) -> Vec<f64> {
+    let at = |k: u32| pos(x, u, k as usize);
+    let mut d = vec![0.0; set.claims.len()];
+    for (k, tool) in set.tools.iter().enumerate().take(MAX_TOOLS) {
+        for (j, c) in tool.corners.iter().enumerate() {
+            let v = [c[0] + offs[k][0], c[1] + offs[k][1]];
+            let i = tool.claim0 + j;
+            d[i] = claim_depth(&set.surface, &at, set.claims[i], v);
+        }
+    }
+    d
+}
+
+/// After a remesh: every entry inside its tool is engaged (its friction anchor where it
+/// is, so no stick spring is stretched) with the entry offset g_0 = max(g - g_map, 0), g
+/// its depth now and `g_map` \[m\] (per node) the depth the old mesh's surface had there,
+/// mapped: a node that was inside the body before the remesh (a new crack face) and is
+/// now inside the tool counts its depth from where it is, so the penalty energy
+/// 1/2 k_n A (g - g_0)^2 does not appear from nothing; a node of the old surface keeps
+/// its old depth. The same for each convex corner inside the body: d_0 = max(d - d_old, 0)
+/// (`d_old` per corner, [`ToolDepths::corners`]; a corner the old mesh did not hold
+/// counts from where it is). Returns the depth taken off, summed over the entries and the
+/// corners \[m\].
+pub(crate) fn seed_entries(
+    set: &mut ContactSet,
+    x: &[f64],
+    u: &[f64],
+    offs: &[Point; MAX_TOOLS],
+    (g_map, d_old): (&[f64], &[f64]),
+) -> f64 {
+    let mut taken = 0.0;
+    set.claims.iter_mut().for_each(|c| *c = Claim::NONE);
+    claim_corners(&set.surface, &set.tools, (x, u), offs, &mut set.claims);
+    let d_new = corner_depths(set, x, u, offs);
+    for (i, c) in set.claims.iter_mut().enumerate() {
+        if c.node != NONE {
+            c.d0 = (d_new[i] - d_old.get(i).copied().unwrap_or(0.0)).max(0.0);
+            taken += c.d0;
+        }
+    }
+    for e in set.nodes.iter_mut() {
+        let (i, k) = (e.node as usize, e.tool as usize);
+        let p = pos(x, u, i);
+        let xl = [p[0] - offs[k][0], p[1] - offs[k][1]];
+        let geo = &set.tools[k].geo;
+        e.state = NodeContact::default();
+        if !geo.in_bbox(xl) {
+            continue;
+        }
+        let pr = geo.project_facing(xl, surface_normal(e, x, u, p));
+        if !pr.inside {
+            continue;
+        }
+        let g0 = (pr.distance - g_map.get(i).copied().unwrap_or(0.0)).max(0.0);
+        e.state = NodeContact {
+            engaged: true,
+            anchor: pr.point,
+            gap0: g0,
+        };
+        taken += g0;
+    }
+    taken
+}
+
 /// The tool offsets at `t`, per tool (zero past the last tool).
 pub(crate) fn offsets(tools: &[ToolRt], t: f64) -> [Point; MAX_TOOLS] {
     let mut o = [[0.0; 2]; MAX_TOOLS];
@@ -375,6 +496,139 @@ mod tests {
             twin: vec![0, 1, 2, 3],
             crack_side: vec![0; 4],
         }
+    }
+
+    /// The unit square with a node in the middle of its top (3), and a rigid triangle
+    /// whose point (0.5, 0.9) is 0.1 below that node, as a remesh can leave a tool: its
+    /// contact set (thickness 1, penalty 1e3 Pa/m, frictionless).
+    fn pierced() -> (ContactSet, Vec<f64>) {
+        use crate::case::tools::{Tool, ToolContact, ToolShape};
+        use crate::case::ToolShapeFile;
+        let mesh = Mesh {
+            nodes: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.5, 1.0], [0.0, 1.0]],
+            triangles: vec![[0, 1, 3], [1, 2, 3], [0, 3, 4]],
+            pairs: vec![],
+            groups: vec![],
+            tips: vec![],
+            twin: vec![0, 1, 2, 3, 4],
+            crack_side: vec![0; 5],
+        };
+        let tool = Tool {
+            name: "t".into(),
+            shape: ToolShape::Polygon {
+                points: vec![[0.5, 0.9], [0.7, 1.5], [0.3, 1.5]],
+            },
+            axis: [0.0, -1.0],
+            tip: [0.5, 0.9],
+            motion: ToolMotion::Velocity {
+                velocity: [0.0, -1.0],
+                ramp_time: 1.0,
+            },
+            friction: 0.0,
+            contact: ToolContact {
+                penalty: 1e3,
+                tangential_penalty: 1e3,
+                start_tolerance: 0.0,
+                mesh_size: 1.0,
+                mesh_radius: 1.0,
+                lookahead: 1.0,
+            },
+            generator: ToolShapeFile::Polygon {
+                points: vec![],
+                axis: None,
+            },
+        };
+        let geo = ToolGeometry::new(&tool);
+        let corners: Vec<Point> = geo.convex_vertices().collect();
+        let n_corners = corners.len();
+        let tools = vec![ToolRt {
+            geo,
+            law: ContactLaw::new(&tool),
+            motion: tool.motion.clone(),
+            corners,
+            claim0: 0,
+        }];
+        let (prev, next) = surface_neighbours(&mesh);
+        let half = |a: usize, b: u32| {
+            let (p, q) = (mesh.nodes[a], mesh.nodes[b as usize]);
+            0.5 * ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt()
+        };
+        let mut nodes = Vec::new();
+        let mut surface = Vec::new();
+        for i in 0..mesh.nodes.len() {
+            surface.push([prev[i], i as u32, next[i]]);
+            let (a_prev, a_next) = (half(i, prev[i]), half(i, next[i]));
+            nodes.push(ContactNode {
+                node: i as u32,
+                tool: 0,
+                area: a_prev + a_next,
+                prev: prev[i],
+                next: next[i],
+                a_prev,
+                a_next,
+                state: NodeContact::default(),
+                f_prev: [0.0; 2],
+                u_prev: [0.0; 2],
+            });
+        }
+        let set = ContactSet {
+            tools,
+            nodes,
+            surface,
+            claims: vec![Claim::NONE; n_corners],
+        };
+        let x = mesh.nodes.iter().flat_map(|p| [p[0], p[1]]).collect();
+        (set, x)
+    }
+
+    /// The stored penalty energy and the largest force of every entry, claims located
+    /// first (as a step does) \[J\], \[N\].
+    fn stored(set: &mut ContactSet, x: &[f64], u: &[f64]) -> (f64, f64) {
+        let offs = [[0.0; 2]; MAX_TOOLS];
+        claim_corners(&set.surface, &set.tools, (x, u), &offs, &mut set.claims);
+        let mut sums = ContactSums::default();
+        let mut f_max: f64 = 0.0;
+        for e in set.nodes.iter_mut() {
+            let f = entry_force(e, &set.tools[0], x, u, offs[0], &set.claims, &mut sums);
+            f_max = f_max.max(f[0].hypot(f[1]));
+        }
+        (sums.stored, f_max)
+    }
+
+    #[test]
+    fn a_remesh_that_leaves_the_tool_inside_a_new_surface_stores_no_energy_from_nothing() {
+        let (mut fresh, x) = pierced();
+        let u = vec![0.0; x.len()];
+        let offs = [[0.0; 2]; MAX_TOOLS];
+        // without the seeding (contact state reset, as before the fix): the point 0.1 deep
+        // behind node 3, and node 3 inside the tool, store energy at once
+        let (e_reset, f_reset) = stored(&mut fresh, &x, &u);
+        assert!(e_reset > 1e-3 && f_reset > 1.0, "{e_reset} J, {f_reset} N");
+        // node 3 and the point were inside the body before the remesh (old depths 0)
+        let (mut set, _) = pierced();
+        let zeros = vec![0.0; set.claims.len()];
+        let taken = seed_entries(&mut set, &x, &u, &offs, (&[0.0; 5], &zeros));
+        assert!(taken > 0.1, "{taken} m");
+        let (e, f) = stored(&mut set, &x, &u);
+        assert!(e.abs() < 1e-15 && f.abs() < 1e-12, "{e} J, {f} N");
+        // the old surface had the point 0.04 deep: that much is kept, 1/2 k_n A d^2 with
+        // A = 0.25 m^2 (half of each of node 3's edges), the node's own depth not counted
+        let (mut kept, _) = pierced();
+        let mut d_old = vec![0.0; kept.claims.len()];
+        let point = kept.tools[0].corners.iter().position(|c| *c == [0.5, 0.9]);
+        d_old[point.expect("the point is a convex corner")] = 0.04;
+        seed_entries(&mut kept, &x, &u, &offs, (&[0.0; 5], &d_old));
+        let (e, _) = stored(&mut kept, &x, &u);
+        let want = 0.5 * 1e3 * 0.25 * 0.04f64.powi(2);
+        assert!((e - want).abs() < 1e-9 * want, "{e} J against {want} J");
+        // the point goes on 0.01 deeper: the stored energy grows from there
+        let (e1, _) = stored(
+            &mut set,
+            &x,
+            &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.01, 0.0, 0.0],
+        );
+        let want1 = 0.5 * 1e3 * 0.25 * 0.01f64.powi(2);
+        assert!(e1 > 0.5 * want1, "{e1} J against at least {}", 0.5 * want1);
     }
 
     #[test]

@@ -38,17 +38,22 @@ use super::contact::{ContactNode, ToolRt, MAX_TOOLS, NONE};
 use crate::case::Point;
 
 /// Which part of the surface holds a tool corner: the edge starting at `node`, or the node
-/// itself (`at_node`); `node` = [`NONE`]: the corner is outside the body.
+/// itself (`at_node`); `node` = [`NONE`]: the corner is outside the body. `d0` \[m\]: the
+/// depth not counted, set after a remesh for a corner that the mapping put deeper inside
+/// the body than the old surface had it (`contact::seed_entries`); kept while the corner
+/// stays inside, reset when it leaves.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Claim {
     pub node: u32,
     pub at_node: bool,
+    pub d0: f64,
 }
 
 impl Claim {
     pub const NONE: Claim = Claim {
         node: NONE,
         at_node: false,
+        d0: 0.0,
     };
 }
 
@@ -99,9 +104,38 @@ pub(crate) fn claim_corners(
         let off = offsets[k];
         for (j, c) in tool.corners.iter().enumerate() {
             let v = [c[0] + off[0], c[1] + off[1]];
-            claims[tool.claim0 + j] = locate(surface, &pos, v);
+            let c = &mut claims[tool.claim0 + j];
+            let d0 = c.d0;
+            *c = locate(surface, &pos, v);
+            if c.node != NONE {
+                c.d0 = d0;
+            }
         }
     }
+}
+
+/// The depth of the corner at `v` held as `claim` (before `d0` is taken off) \[m\]: behind
+/// its edge, or from its node; 0 for a corner outside the body.
+pub(crate) fn claim_depth(
+    surface: &[[u32; 3]],
+    pos: &impl Fn(u32) -> Point,
+    claim: Claim,
+    v: Point,
+) -> f64 {
+    if claim.node == NONE {
+        return 0.0;
+    }
+    if claim.at_node {
+        return dot(sub(v, pos(claim.node)), sub(v, pos(claim.node))).sqrt();
+    }
+    let Ok(r) = surface.binary_search_by_key(&claim.node, |s| s[1]) else {
+        return 0.0;
+    };
+    let nx = surface[r][2];
+    if nx == NONE {
+        return 0.0;
+    }
+    edge_depth(v, pos(claim.node), pos(nx)).map_or(0.0, |(_, d, _)| d.max(0.0))
 }
 
 /// The [`Claim`] of the corner at `v` (module doc).
@@ -132,6 +166,7 @@ fn locate(surface: &[[u32; 3]], pos: &impl Fn(u32) -> Point, v: Point) -> Claim 
             Claim {
                 node: i,
                 at_node: false,
+                d0: 0.0,
             }
         } else {
             Claim::NONE
@@ -151,6 +186,7 @@ fn locate(surface: &[[u32; 3]], pos: &impl Fn(u32) -> Point, v: Point) -> Claim 
         Claim {
             node: p,
             at_node: true,
+            d0: 0.0,
         }
     } else {
         Claim::NONE
@@ -199,7 +235,7 @@ pub(crate) fn corner_force(
         if claim.node != e.node {
             return none;
         }
-        return fan_force(v, e, p, &at, kn);
+        return fan_force(v, e, p, &at, kn, claim.d0);
     }
     let (pa, pb, a_e, start) = if claim.node == e.node && e.next != NONE {
         (p, at(e.next), e.a_next, true)
@@ -211,6 +247,7 @@ pub(crate) fn corner_force(
     let Some((xi, d, n_in)) = edge_depth(v, pa, pb) else {
         return none;
     };
+    let d = d - claim.d0;
     if !(d > 0.0) {
         return none;
     }
@@ -220,7 +257,8 @@ pub(crate) fn corner_force(
     ([w * fe * n_in[0], w * fe * n_in[1]], stored)
 }
 
-/// A corner held by the node of `e` itself (module doc): k_n A d along (v - p) / d, A from
+/// A corner held by the node of `e` itself (module doc): k_n A (d - d_0) along (v - p) / d
+/// (`d0` the claim's depth not counted), A from
 /// the edge before (`a_prev`) to the edge after (`a_next`) by the angle of (v - p) between
 /// their inward normals.
 fn fan_force(
@@ -229,13 +267,15 @@ fn fan_force(
     p: Point,
     at: &impl Fn(u32) -> Point,
     kn: f64,
+    d0: f64,
 ) -> (Point, f64) {
     let w = sub(v, p);
-    let d = dot(w, w).sqrt();
+    let r = dot(w, w).sqrt();
+    let d = r - d0;
     if !(d > 0.0) || e.prev == NONE || e.next == NONE {
         return ([0.0; 2], 0.0);
     }
-    let dir = [w[0] / d, w[1] / d];
+    let dir = [w[0] / r, w[1] / r];
     let unit_left = |a: Point| {
         let l = dot(a, a).sqrt().max(f64::MIN_POSITIVE);
         [-a[1] / l, a[0] / l]
@@ -291,7 +331,8 @@ mod tests {
             claim([0.9, 0.99]),
             Claim {
                 node: 2,
-                at_node: false
+                at_node: false,
+                d0: 0.0
             }
         );
         // just right of the slit's right face, deep below the top: the face 3 -> 4 holds it
@@ -300,7 +341,8 @@ mod tests {
             claim([0.5001, 0.8]),
             Claim {
                 node: 3,
-                at_node: false
+                at_node: false,
+                d0: 0.0
             }
         );
         // below the tip: the tip node (a reflex corner of the surface)
@@ -308,7 +350,8 @@ mod tests {
             claim([0.5, 0.45]),
             Claim {
                 node: 4,
-                at_node: true
+                at_node: true,
+                d0: 0.0
             }
         );
         // above the top, and in the slit itself: outside the body

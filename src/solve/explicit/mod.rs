@@ -60,7 +60,7 @@ use crate::error::{Error, Result};
 use crate::fem::cohesive::Bilinear;
 pub(crate) use crate::fem::loads::Prog;
 use crate::fem::material::{self, Lame};
-pub use contact::MAX_TOOLS;
+pub use contact::{tool_depths, ToolDepths, MAX_TOOLS};
 use contact::{ContactSet, ContactSums};
 use kernel::{CohElem, Kern, Part, Segment, TriGeo, TriScale, N_PARTS};
 
@@ -333,6 +333,22 @@ impl Solver {
         }
         self.failed = None;
         self.refresh()
+    }
+
+    /// After a remesh, once the mapped state is set: the contact entries inside a tool
+    /// count their depth beyond `g_map` only, the old surface's depth mapped onto this
+    /// mesh's nodes \[m\], and the tool corners theirs beyond `d_old`, per corner \[m\]
+    /// (`contact::seed_entries`, [`tool_depths`]); forces and accelerations are
+    /// recomputed. Returns the depth taken off, summed \[m\].
+    pub fn seed_contact(&mut self, g_map: &[f64], d_old: &[f64]) -> Result<f64> {
+        if self.contact.nodes.is_empty() {
+            return Ok(0.0);
+        }
+        let offs = contact::offsets(&self.contact.tools, self.time);
+        let taken =
+            contact::seed_entries(&mut self.contact, &self.x, &self.u, &offs, (g_map, d_old));
+        self.refresh()?;
+        Ok(taken)
     }
 
     /// Recompute forces, accelerations, reactions and kinetic energy at the current u, v, t.
