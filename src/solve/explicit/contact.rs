@@ -419,7 +419,8 @@ fn corner_depths(set: &ContactSet, x: &[f64], u: &[f64], offs: &[Point; MAX_TOOL
 }
 
 /// After a remesh: every entry inside its tool is engaged (its friction anchor where it
-/// is, so no stick spring is stretched) with the entry offset g_0 = max(g - g_map, 0), g
+/// is, so no stick spring is stretched) with the entry offset g_0 = max(g - g_map, g_e)
+/// (g_e the offset of `project_node`'s entry rule, so no node counts deeper than that), g
 /// its depth now and `g_map` \[m\] (per node) the depth the old mesh's surface had there,
 /// mapped: a node that was inside the body before the remesh (a new crack face) and is
 /// now inside the tool counts its depth from where it is, so the penalty energy
@@ -458,7 +459,13 @@ pub(crate) fn seed_entries(
         if !pr.inside {
             continue;
         }
-        let g0 = (pr.distance - g_map.get(i).copied().unwrap_or(0.0)).max(0.0);
+        // never deeper than the entry rule of `project_node` would count it either
+        let entry = if pr.nearest < 0.5 * pr.distance {
+            pr.distance - pr.nearest
+        } else {
+            0.0
+        };
+        let g0 = (pr.distance - g_map.get(i).copied().unwrap_or(0.0)).max(entry);
         e.state = NodeContact {
             engaged: true,
             anchor: pr.point,
