@@ -144,6 +144,7 @@ fn every_case_folder_is_tested_here() {
             "gelatin_tension",
             "kirsch_plate_hole",    // tests/kirsch_plate_hole.rs
             "needle_bevel_gelatin", // tests/cases_tools.rs
+            "plate_arc_side",       // tests/topology_arcs.rs
             "plate_crack_merging",  // tests/topology_crack_merging.rs
             "plate_hole_edge_crack",
             "pmma_running_crack",      // tests/propagation_pmma_running_crack.rs

@@ -237,10 +237,10 @@ fn a_point_piece_and_a_crack_mouth_on_an_arc_get_their_own_vertex_on_the_circle(
     assert_eq!(tearpath::mesh::pieces::count(&m), 1);
 }
 
-/// A plate whose right side is an arc bulging out, in tension along y, with an edge crack
-/// from the left side at mid-height: mode I by symmetry, the crack runs along y = 5 mm and
-/// meets the arc, where it ends (on the circle itself, not its chord) as a mouth, and the
-/// plate is in two pieces. Quasi-static (LEFM), about 15 increments.
+/// `cases/plate_arc_side`: a plate whose right side is an arc bulging out, in tension along
+/// y, with an edge crack from the left side at mid-height: mode I by symmetry, the crack
+/// runs along y = 5 mm and meets the arc, where it ends (on the circle itself, not its
+/// chord) as a mouth, and the plate is in two pieces. Quasi-static (LEFM), 14 increments.
 ///
 /// ```text
 ///   (0,10) +------------+ (20,10)   top: displaced along y, held along x
@@ -252,27 +252,9 @@ fn a_point_piece_and_a_crack_mouth_on_an_arc_get_their_own_vertex_on_the_circle(
 #[test]
 fn a_crack_that_reaches_an_arc_ends_on_the_circle_and_separates_the_plate() {
     use tearpath::propagate::{run, RunOptions, RunStatus};
-    let text = r#"{
-  "name": "plate_with_an_arc_side",
-  "geometry": {
-    "outer": [[0, 0], [0.02, 0], [0.02, 0.01], [0, 0.01]],
-    "arcs": [{"edge": 1, "center": [0.015, 0.005], "turn": "ccw"}],
-    "cracks": [{"points": [[0, 0.005], [0.002, 0.005]], "start": "mouth", "end": "tip"}]
-  },
-  "boundaries": {"bottom": {"edge": 0}, "top": {"edge": 2}},
-  "thickness": 0.005,
-  "material": {"model": "linear_elastic", "young_modulus": 3e9, "poisson_ratio": 0.35, "density": 1190},
-  "cohesive": {"strength": 6e7, "fracture_energy": 400},
-  "loads": [
-    {"type": "fixed", "boundary": "bottom", "components": ["x", "y"]},
-    {"type": "fixed", "boundary": "top", "components": ["x"]},
-    {"type": "displacement", "boundary": "top", "component": "y", "velocity": 0.01, "ramp_time": 1e-3}
-  ],
-  "mesh": {"size_tip": 0.00025, "size_crack": 0.0005, "size_far": 0.002, "tip_radius": 0.004},
-  "solver": {"end_time": 1.0, "method": "quasi_static"},
-  "propagation": {"increment_length": 0.0015, "ring_radii": [0.001], "trigger_radius": 0.00025, "max_increments": 40}
-}"#;
-    let case = Case::from_json(text, Path::new("arc_side.json")).expect("valid case");
+    let file =
+        std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cases/plate_arc_side/case.json");
+    let case = Case::from_file(&file).expect("valid case");
     let out = tempfile::tempdir().unwrap();
     let dir = out.path().join("run");
     let s = run(&case, &dir, &RunOptions::default()).expect("the case runs to its end");
