@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use super::history::{max_balance_error, HistoryRow};
-use super::initiation::{plane_modulus, select, Site, SurfaceWatch};
+use super::initiation::{plane_modulus, select_by_ratio, Site, SurfaceWatch};
 use super::records::StaticStartRecord;
 use super::trigger::{all_failed, trigger_check, TriggerTips, CHECK_EVERY};
 use super::{Event, Run, SolveEnd};
@@ -270,18 +270,10 @@ impl Run<'_> {
                     },
                     case.propagation.theta_range_rad,
                 );
-                // as load factors (1 / ratio) for the shared selection rule
                 let strength = case.cohesive.strength;
-                let as_lambda: Vec<(Site, f64)> =
-                    sites.iter().map(|&s| (s, strength / s.sigma_1)).collect();
-                let chosen = select(
-                    &as_lambda,
-                    1.0 / top,
-                    tie,
-                    init.min_spacing,
-                    init.max_simultaneous,
-                );
-                self.carry.initiations = chosen.iter().map(|(s, _)| (*s, s.sigma_1)).collect();
+                let ratios: Vec<(Site, f64)> =
+                    sites.iter().map(|&s| (s, s.sigma_1 / strength)).collect();
+                self.carry.initiations = select_by_ratio(&ratios, top, tie, &init);
             }
         }
         tied_tips(ratios, top, tie)

@@ -360,6 +360,29 @@ pub(super) fn select(
     taken
 }
 
+/// Of `sites`, each with its trigger ratio r = sigma_1 / sigma_max at the current state,
+/// those that start when the largest ratio of the tips and sites is `top` (the modes that
+/// search a load, explicit and cohesive static): [`select`] on the load factors 1 / r and
+/// 1 / top; each with its sigma_1 at the trigger \[Pa\] (for `carry.initiations`).
+pub(super) fn select_by_ratio(
+    sites: &[(Site, f64)],
+    top: f64,
+    tie: f64,
+    init: &crate::case::initiation::Initiation,
+) -> Vec<(Site, f64)> {
+    let as_lambda: Vec<(Site, f64)> = sites.iter().map(|&(s, r)| (s, 1.0 / r)).collect();
+    select(
+        &as_lambda,
+        1.0 / top,
+        tie,
+        init.min_spacing,
+        init.max_simultaneous,
+    )
+    .into_iter()
+    .map(|(s, _)| (s, s.sigma_1))
+    .collect()
+}
+
 /// One initiation, as `summary.json` lists it (`initiations`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct InitiationRecord {

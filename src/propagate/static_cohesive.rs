@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use super::initiation::{select, Site, SurfaceWatch};
+use super::initiation::{select_by_ratio, Site, SurfaceWatch};
 use super::records::SecantStats;
 use super::trigger::{trigger_check, watched_dofs, TriggerTips};
 use super::{Run, SolveEnd};
@@ -123,17 +123,7 @@ impl Run<'_> {
                     .map(|r| (r.0, r.1))
                     .collect();
                 if let Some(init) = case.initiation {
-                    // as load factors (1 / ratio) for the shared selection rule
-                    let as_lambda: Vec<(Site, f64)> =
-                        sites.iter().map(|&(s, r)| (s, 1.0 / r)).collect();
-                    let chosen = select(
-                        &as_lambda,
-                        1.0 / top,
-                        tie,
-                        init.min_spacing,
-                        init.max_simultaneous,
-                    );
-                    self.carry.initiations = chosen.iter().map(|(s, _)| (*s, s.sigma_1)).collect();
+                    self.carry.initiations = select_by_ratio(&sites, top, tie, &init);
                 }
                 (eq, evaluations, SolveEnd::Triggered(tips))
             }
